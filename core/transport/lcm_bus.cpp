@@ -19,6 +19,9 @@ struct LcmBus::Subscription::Handler {
   void handle(const lcm::ReceiveBuffer* rb, const std::string&) { fn(*rb); }
 };
 
+LcmBus::Subscription::Subscription() = default;
+LcmBus::Subscription::Subscription(Subscription&& other) noexcept { *this = std::move(other); }
+
 LcmBus::Subscription& LcmBus::Subscription::operator=(Subscription&& other) noexcept {
   if (this != &other) {
     if (lcm_ && sub_) lcm_->unsubscribe(sub_);

@@ -39,8 +39,8 @@ class LcmBus {
   // A subscription; unsubscribes when destroyed. Must not outlive its bus.
   class Subscription {
    public:
-    Subscription() = default;
-    Subscription(Subscription&& other) noexcept { *this = std::move(other); }
+    Subscription();
+    Subscription(Subscription&& other) noexcept;
     Subscription& operator=(Subscription&& other) noexcept;
     ~Subscription();
     void set_queue_capacity(int n);

@@ -1,1 +1,4 @@
 evoloco_add_test(robot_model_test SOURCES robot_model_test.cpp LIBS core LABEL unit)
+evoloco_add_test(config_test SOURCES config_test.cpp LIBS core LABEL unit)
+evoloco_add_test(lcmtypes_test SOURCES lcmtypes_test.cpp LIBS lcmtypes LABEL unit)
+evoloco_add_test(lcm_bus_test SOURCES lcm_bus_test.cpp LIBS core LABEL unit)
