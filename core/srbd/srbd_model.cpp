@@ -1,5 +1,6 @@
 #include "core/srbd/srbd_model.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 

@@ -1,0 +1,33 @@
+#include "core/srbd/descriptor.h"
+
+#include <cmath>
+#include <numbers>
+
+namespace evoloco {
+
+double wrap_angle(double a) {
+  const double two_pi = 2 * std::numbers::pi;
+  a = std::fmod(a + std::numbers::pi, two_pi);
+  if (a < 0) a += two_pi;
+  return a - std::numbers::pi;
+}
+
+int heading_cell(double heading_rad, int num_cells) {
+  const double d = 2 * std::numbers::pi / num_cells;
+  int c = static_cast<int>(std::floor((heading_rad + std::numbers::pi) / d));
+  c %= num_cells;  // +pi -> cell 0
+  if (c < 0) c += num_cells;
+  return c;
+}
+
+double cell_center_heading(int cell, int num_cells) {
+  const double d = 2 * std::numbers::pi / num_cells;
+  return -std::numbers::pi + (cell + 0.5) * d;
+}
+
+double desired_yaw(double x, double y) {
+  const double theta = std::atan2(y, x);
+  return x >= 0 ? theta : wrap_angle(theta - std::numbers::pi);
+}
+
+}  // namespace evoloco

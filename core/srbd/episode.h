@@ -1,0 +1,124 @@
+#pragma once
+// One evaluation of a policy: a fixed-length SRBD episode, the episode rules (invalid, fall,
+// foot box) and the fitness and descriptor of the result. The order of operations per step
+// is documented in docs/evolver.md; a faster evaluator must keep it.
+#include <span>
+
+#include "core/srbd/descriptor.h"
+#include "core/srbd/policy_runner.h"
+
+namespace evoloco {
+
+enum class ViolationRule { penalise, terminate };
+
+struct EpisodeRules {
+  int steps = 1000;                  // 10 s at dt 0.01
+  double min_height_m = 0.25;        // COM below: fallen
+  double max_tilt_rad = 0.8;         // |roll| or |pitch| (Euler XYZ a, b) above: fallen
+  ViolationRule on_fall = ViolationRule::penalise;
+  ViolationRule on_box = ViolationRule::penalise;  // a stance foot outside its box
+};
+
+// fitness = D - lateral * lat_rms - yaw * yaw_dev - tilt * tilt_ms - height * height_ms
+//           - box * box_mean - fall * fall_fraction      (see docs/evolver.md)
+struct FitnessWeights {
+  double lateral = 1.0;  // per m (RMS distance from the line of heading theta)
+  double yaw = 2.0;      // mean (1 - cos(yaw - alpha))
+  double tilt = 2.0;     // per rad^2, mean roll^2 + pitch^2
+  double height = 20.0;  // per m^2, mean (z - z_start)^2
+  double box = 20.0;     // per m, mean over steps of the summed box excess of stance feet
+  double fall = 5.0;     // fraction of the episode fallen (or lost to termination)
+};
+
+// Sums over the steps t = 1..N of an episode, enough to compute the fitness once theta is
+// known at the end (no trajectory is stored).
+struct EpisodeSums {
+  int steps = 0;          // N
+  double xx = 0, yy = 0, xy = 0;  // displacement from the start, m^2
+  double cos_yaw = 0, sin_yaw = 0;
+  double tilt2 = 0;       // rad^2
+  double height2 = 0;     // m^2
+  double box = 0;         // m
+  int fallen_steps = 0;
+  int lost_steps = 0;     // steps not run after a terminating violation
+};
+
+struct EpisodeResult {
+  bool valid = false;     // false: the state became non-finite
+  double fitness = 0;
+  double final_x = 0, final_y = 0;  // m, displacement of the COM from the start, world
+  double final_yaw = 0;             // rad, heading yaw at the end
+  double heading = 0;               // rad, atan2(final_y, final_x)
+  int cell = 0;
+  int steps = 0;                    // steps simulated
+  bool terminated = false;          // ended early by a rule
+};
+
+double episode_fitness(const EpisodeSums& sums, double final_x, double final_y, int total_steps,
+                       const FitnessWeights& w);
+
+// Runs one episode from model.initial_state(). on_step(state, applied forces) after each step
+// (use it to record a trajectory); pass nullptr-like no-op for evaluation.
+template <class OnStep>
+EpisodeResult run_episode(const PolicyRunner& runner, std::span<const float> params,
+                          const EpisodeRules& rules, const FitnessWeights& weights, int num_cells,
+                          OnStep&& on_step);
+EpisodeResult run_episode(const PolicyRunner& runner, std::span<const float> params,
+                          const EpisodeRules& rules, const FitnessWeights& weights,
+                          int num_cells);
+
+// ----------------------------------------------------------------------------------------
+template <class OnStep>
+EpisodeResult run_episode(const PolicyRunner& runner, std::span<const float> params,
+                          const EpisodeRules& rules, const FitnessWeights& weights, int num_cells,
+                          OnStep&& on_step) {
+  const SrbdModel& model = runner.model();
+  SrbdState s = model.initial_state();
+  const double x0 = s.p_world.x(), y0 = s.p_world.y();
+  const double z0 = model.parameters().start_height;
+  EpisodeSums sums;
+  EpisodeResult r;
+  FootForces applied;
+  for (int t = 0; t < rules.steps; ++t) {
+    runner.step(s, params, &applied);
+    r.steps = t + 1;
+    if (!all_finite(s)) return r;  // invalid
+    on_step(static_cast<const SrbdState&>(s), static_cast<const FootForces&>(applied));
+    const double x = s.p_world.x() - x0, y = s.p_world.y() - y0;
+    const double yaw = heading_yaw(s.R_world_body);
+    const Eigen::Vector3d e = euler_xyz(s.R_world_body);
+    const double dz = s.p_world.z() - z0;
+    double box = 0;
+    for (int i = 0; i < model.num_feet(); ++i) {
+      if (s.feet[i].stance) box += model.box_excess(model.foot_offset_body(s, i));
+    }
+    const bool fallen = s.p_world.z() < rules.min_height_m || std::abs(e.x()) > rules.max_tilt_rad ||
+                        std::abs(e.y()) > rules.max_tilt_rad;
+    ++sums.steps;
+    sums.xx += x * x;
+    sums.yy += y * y;
+    sums.xy += x * y;
+    sums.cos_yaw += std::cos(yaw);
+    sums.sin_yaw += std::sin(yaw);
+    sums.tilt2 += e.x() * e.x() + e.y() * e.y();
+    sums.height2 += dz * dz;
+    sums.box += box;
+    sums.fallen_steps += fallen ? 1 : 0;
+    if ((fallen && rules.on_fall == ViolationRule::terminate) ||
+        (box > 0 && rules.on_box == ViolationRule::terminate)) {
+      sums.lost_steps = rules.steps - (t + 1);
+      r.terminated = true;
+      break;
+    }
+  }
+  r.valid = true;
+  r.final_x = s.p_world.x() - x0;
+  r.final_y = s.p_world.y() - y0;
+  r.final_yaw = heading_yaw(s.R_world_body);
+  r.heading = std::atan2(r.final_y, r.final_x);
+  r.cell = heading_cell(r.heading, num_cells);
+  r.fitness = episode_fitness(sums, r.final_x, r.final_y, rules.steps, weights);
+  return r;
+}
+
+}  // namespace evoloco

@@ -1,0 +1,49 @@
+#pragma once
+// Runs a policy network in the SRBD model step by step: builds the network input from the
+// state, turns the network outputs into wanted foot forces and steps the model. The evolver's
+// episodes and the controller's reference both go through this class.
+//
+// Input s (10 + 4 n values): z - z_start, v_world (3), Euler XYZ (3), omega_body (3), then per
+// foot the offset of the foot from its nominal point in body axes R^T (p_i - p_b) - r_nom_i (3),
+// then per foot the gait phase (phase_i mod T) / T in [0, 1).
+// Outputs o (3 per foot, each in (-1, 1)): normal force f_z = F0 (1 + residual o_z) with the
+// gravity-compensating baseline F0 = m g T / (n (T - T_swing)); tangential forces
+// tangential_ratio * mu * f_z * (o_x, o_y) in the heading frame (body yaw about world z),
+// rotated to world. The model then applies its own limits (SrbdModel::project_force).
+#include <span>
+
+#include "core/policy/policy.h"
+#include "core/srbd/srbd_model.h"
+
+namespace evoloco {
+
+struct ForceMapping {
+  double residual = 0.5;          // normal force range F0 (1 +- residual)
+  double tangential_ratio = 0.3;  // tangential up to this times mu times normal
+};
+
+class PolicyRunner {
+ public:
+  PolicyRunner(const SrbdModel& model, const ForceMapping& mapping, int num_hidden = 5);
+
+  const SrbdModel& model() const { return model_; }
+  const PolicyShape& shape() const { return shape_; }
+  const ForceMapping& mapping() const { return mapping_; }
+  double baseline_normal_force() const { return f0_; }  // N, per stance foot
+
+  // Fills input[0 .. shape().num_inputs).
+  void inputs(const SrbdState& s, std::span<double> input) const;
+  // Wanted (not yet projected) world forces from network outputs.
+  void forces_from_outputs(const SrbdState& s, std::span<const double> outputs,
+                           FootForces& wanted) const;
+  // One policy step: inputs -> network -> forces -> model.step. `applied` may be null.
+  void step(SrbdState& s, std::span<const float> params, FootForces* applied = nullptr) const;
+
+ private:
+  const SrbdModel& model_;
+  ForceMapping mapping_;
+  PolicyShape shape_;
+  double f0_;
+};
+
+}  // namespace evoloco

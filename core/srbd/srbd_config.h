@@ -1,0 +1,44 @@
+#pragma once
+// The SRBD setup as configuration: sections [robot], [gait], [model], [policy], [episode] and
+// [fitness]. The evolver reads it from its INI file, the controller from the archive's
+// config_text, so both run the same model.
+#include <string>
+
+#include "core/config/config.h"
+#include "core/srbd/episode.h"
+
+namespace evoloco {
+
+struct SrbdSetup {
+  std::string robot_file;  // robot description INI (config/robots/anymal.ini)
+  Gait gait;
+  SrbdOptions model;
+  ForceMapping mapping;
+  int num_hidden = 5;
+  EpisodeRules rules;
+  FitnessWeights weights;
+};
+
+void add_srbd_options(po::options_description& options);
+// Reads and checks the keys; errors name key, value and origin.
+SrbdSetup srbd_setup(const Config& config);
+
+// Everything one evaluation needs, built from a setup: the model, the policy runner.
+class SrbdWorld {
+ public:
+  explicit SrbdWorld(const SrbdSetup& setup);
+  SrbdWorld(const SrbdWorld&) = delete;  // the runner refers to the model
+  SrbdWorld& operator=(const SrbdWorld&) = delete;
+  const SrbdSetup& setup() const { return setup_; }
+  const SrbdModel& model() const { return model_; }
+  const PolicyRunner& runner() const { return runner_; }
+  std::string robot_name() const { return robot_name_; }
+
+ private:
+  SrbdSetup setup_;
+  std::string robot_name_;
+  SrbdModel model_;
+  PolicyRunner runner_;
+};
+
+}  // namespace evoloco
