@@ -14,3 +14,6 @@ target_link_libraries(core
 
 add_executable(evoloco-robot-model robot/robot_model_main.cpp)
 target_link_libraries(evoloco-robot-model PRIVATE core)
+
+add_executable(evoloco-lcm-sample transport/lcm_sample_main.cpp)
+target_link_libraries(evoloco-lcm-sample PRIVATE core)

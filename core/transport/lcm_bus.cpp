@@ -1,6 +1,7 @@
 #include "core/transport/lcm_bus.h"
 
 #include <chrono>
+#include <cerrno>
 #include <cstdlib>
 #include <utility>
 
@@ -93,6 +94,7 @@ LcmBus::Subscription LcmBus::subscribe_raw(const std::string& base_channel,
 
 int LcmBus::handle_timeout_ms(int timeout_ms) {
   const int r = lcm_.handleTimeout(timeout_ms);
+  if (r < 0 && errno == EINTR) return 0;  // a signal (e.g. SIGTERM): let the caller check
   if (r < 0) throw TransportError("LCM handle failed on '" + url_ + "'");
   return r;
 }
