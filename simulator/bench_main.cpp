@@ -1,0 +1,101 @@
+// evoloco-sim-bench: physics steps per second of the ODE robot standing under joint PD, with
+// dWorldStep and dWorldQuickStep, as real-time factor and 10-second episodes per second.
+#include <chrono>
+#include <cstdio>
+
+#include "core/config/config.h"
+#include "simulator/simulator_options.h"
+
+namespace {
+
+struct Figures {
+  double steps_per_s = 0;
+  double final_height_m = 0;
+};
+
+// Stands the robot under joint PD for `steps` physics steps (one command per step, as the
+// in-process tracking tool does) and times it.
+Figures run(const evoloco::RobotModel& robot, const evoloco::SimulatorParams& params, int steps,
+            double kp, double kd) {
+  evoloco::Simulator sim(robot, params);
+  sim.reset();
+  evoloco::joint_command_t cmd;
+  const int n = robot.num_joints();
+  cmd.num_joints = n;
+  cmd.mode = evoloco::joint_command_t::MODE_IMPEDANCE;
+  cmd.tau_ff.assign(n, 0.0);
+  cmd.q_des.assign(robot.nominal_q().data(), robot.nominal_q().data() + n);
+  cmd.qd_des.assign(n, 0.0);
+  cmd.kp.assign(n, kp);
+  cmd.kd.assign(n, kd);
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int k = 0; k < steps; ++k) {
+    cmd.seq = k;
+    cmd.state_seq = sim.seq();
+    sim.set_command(cmd);
+    sim.step();
+  }
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return {steps / s, sim.state().base_pos_world[2]};
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace evoloco;
+  return run_main("evoloco-sim-bench", [&] {
+    Config cfg("evoloco-sim-bench",
+               "Times the ODE robot standing under joint PD with both ODE steppers.",
+               "config/simulator.ini");
+    add_simulator_options(cfg.options());
+    cfg.options().add_options()
+        ("bench.seconds", po::value<double>()->default_value(10.0),
+         "s of simulated time per stepper")
+        ("bench.repeats", po::value<int>()->default_value(3), "runs per stepper (best is kept)")
+        ("bench.kp", po::value<double>()->default_value(200.0), "N m/rad")
+        ("bench.kd", po::value<double>()->default_value(4.0), "N m s/rad");
+    // The process's own options may be in the shared INI file: accept and ignore them.
+    cfg.options().add_options()
+        ("sim.mode", po::value<std::string>(), "")("sim.publish_every", po::value<int>(), "")
+        ("sim.duration", po::value<double>(), "")("sim.report_period", po::value<double>(), "")
+        ("lockstep.timeout_ms", po::value<int>(), "")("lockstep.on_timeout", po::value<std::string>(), "")
+        ("lockstep.resend_ms", po::value<int>(), "")("push.force", po::value<std::string>(), "")
+        ("push.duration", po::value<double>(), "")("push.at", po::value<double>(), "")
+        ("realtime.fifo_priority", po::value<int>(), "")("lcm.url", po::value<std::string>(), "")
+        ("lcm.channel_suffix", po::value<std::string>(), "");
+    if (!cfg.parse(argc, argv)) return 0;
+    SimulatorParams params = simulator_params(cfg);
+    const RobotModel robot = load_robot(cfg);
+    const double seconds = cfg.get_in_range<double>("bench.seconds", 0.01, 1e4);
+    const int repeats = cfg.get_in_range<int>("bench.repeats", 1, 100);
+    const double kp = cfg.get<double>("bench.kp");
+    const double kd = cfg.get<double>("bench.kd");
+    const int steps = static_cast<int>(seconds / params.world.dt_s + 0.5);
+
+    std::printf("robot %s: %d joints, dt %.4f s, %d steps (%.1f s) per run, best of %d\n",
+                robot.name().c_str(), robot.num_joints(), params.world.dt_s, steps, seconds,
+                repeats);
+    std::printf("%-28s %12s %10s %14s %10s\n", "stepper", "steps/s", "RTF", "10s-episodes/s",
+                "height_m");
+    for (const Stepper stepper : {Stepper::kStep, Stepper::kQuickStep}) {
+      params.world.stepper = stepper;
+      Figures best;
+      for (int r = 0; r < repeats; ++r) {
+        const Figures f = run(robot, params, steps, kp, kd);
+        if (f.steps_per_s > best.steps_per_s) best = f;
+      }
+      char name[64];
+      std::snprintf(name, sizeof name, "%s", stepper == Stepper::kStep
+                                                 ? "dWorldStep"
+                                                 : "dWorldQuickStep");
+      if (stepper == Stepper::kQuickStep) {
+        std::snprintf(name, sizeof name, "dWorldQuickStep (%d it)", params.world.quick_iterations);
+      }
+      const double episode_steps = 10.0 / params.world.dt_s;
+      std::printf("%-28s %12.0f %10.1f %14.2f %10.4f\n", name, best.steps_per_s,
+                  best.steps_per_s * params.world.dt_s, best.steps_per_s / episode_steps,
+                  best.final_height_m);
+    }
+    return 0;
+  });
+}

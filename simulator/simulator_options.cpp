@@ -1,0 +1,79 @@
+#include "simulator/simulator_options.h"
+
+#include <numbers>
+
+namespace evoloco {
+
+void add_simulator_options(po::options_description& options) {
+  options.add_options()
+      ("robot.file", po::value<std::string>()->default_value("config/robots/anymal.ini"),
+       "robot description (INI with robot.urdf, robot.trunk, robot.feet, robot.nominal_q)")
+      ("physics.dt", po::value<double>()->default_value(0.001), "s, physics step")
+      ("physics.stepper", po::value<std::string>()->default_value("step"),
+       "step (dWorldStep, exact) or quick (dWorldQuickStep, iterative)")
+      ("physics.quick_iterations", po::value<int>()->default_value(20),
+       "iterations of dWorldQuickStep")
+      ("physics.gravity", po::value<double>()->default_value(9.81), "m/s^2, along -z")
+      ("physics.world_cfm", po::value<double>()->default_value(1e-10), "joint constraint CFM")
+      ("physics.world_erp", po::value<double>()->default_value(0.2), "joint error reduction")
+      ("physics.joint_limits", po::value<bool>()->default_value(true),
+       "hinge stops at the URDF joint limits")
+      ("contact.mu", po::value<double>()->default_value(1.0),
+       "Coulomb friction coefficient with the ground")
+      ("contact.soft_cfm", po::value<double>()->default_value(1e-5), "contact softness (CFM)")
+      ("contact.soft_erp", po::value<double>()->default_value(0.2), "contact error reduction")
+      ("contact.surface_layer", po::value<double>()->default_value(0.001),
+       "m, penetration allowed before correction")
+      ("contact.max_correcting_vel", po::value<double>()->default_value(1.0),
+       "m/s, cap on the contact correction velocity")
+      ("contact.max_per_pair", po::value<int>()->default_value(4),
+       "contact points per pair of shapes")
+      ("safety.watchdog_ms", po::value<double>()->default_value(20.0),
+       "ms without an accepted command before damping")
+      ("safety.damping_kd", po::value<double>()->default_value(2.0),
+       "N m s/rad, damping mode torque = -kd qd")
+      ("safety.max_state_age", po::value<int>()->default_value(10),
+       "states (physics steps): commands answering an older state are stale")
+      ("safety.fall_tilt_deg", po::value<double>()->default_value(60.0),
+       "deg, trunk tilt beyond which the robot is flagged fallen")
+      ("sim.start_clearance", po::value<double>()->default_value(0.0),
+       "m, feet above the ground at start and at a reset to the nominal stance");
+}
+
+SimulatorParams simulator_params(const Config& cfg) {
+  SimulatorParams p;
+  WorldParams& w = p.world;
+  w.dt_s = cfg.get_in_range<double>("physics.dt", 1e-5, 0.01);
+  const std::string stepper = cfg.get<std::string>("physics.stepper");
+  if (stepper == "step") {
+    w.stepper = Stepper::kStep;
+  } else if (stepper == "quick") {
+    w.stepper = Stepper::kQuickStep;
+  } else {
+    cfg.fail("physics.stepper", "must be 'step' or 'quick'");
+  }
+  w.quick_iterations = cfg.get_in_range<int>("physics.quick_iterations", 1, 1000);
+  w.gravity_world = {0, 0, -cfg.get_in_range<double>("physics.gravity", 0.0, 100.0)};
+  w.world_cfm = cfg.get_in_range<double>("physics.world_cfm", 0.0, 1.0);
+  w.world_erp = cfg.get_in_range<double>("physics.world_erp", 0.0, 1.0);
+  w.joint_limits = cfg.get<bool>("physics.joint_limits");
+  w.mu = cfg.get_in_range<double>("contact.mu", 0.0, 100.0);
+  w.contact_cfm = cfg.get_in_range<double>("contact.soft_cfm", 0.0, 1.0);
+  w.contact_erp = cfg.get_in_range<double>("contact.soft_erp", 0.0, 1.0);
+  w.surface_layer_m = cfg.get_in_range<double>("contact.surface_layer", 0.0, 0.1);
+  w.max_correcting_vel = cfg.get_in_range<double>("contact.max_correcting_vel", 0.0, 1e3);
+  w.max_contacts_per_pair = cfg.get_in_range<int>("contact.max_per_pair", 1, 64);
+  p.watchdog_s = cfg.get_in_range<double>("safety.watchdog_ms", 0.1, 1e4) * 1e-3;
+  p.damping_kd = cfg.get_in_range<double>("safety.damping_kd", 0.0, 1e3);
+  p.max_state_age = cfg.get_in_range<int>("safety.max_state_age", 0, 1000000);
+  p.fall_tilt_rad =
+      cfg.get_in_range<double>("safety.fall_tilt_deg", 0.0, 180.0) * std::numbers::pi / 180.0;
+  p.start_clearance_m = cfg.get_in_range<double>("sim.start_clearance", 0.0, 10.0);
+  return p;
+}
+
+RobotModel load_robot(const Config& cfg) {
+  return RobotModel::load(resolve_project_path(cfg.get_path("robot.file")));
+}
+
+}  // namespace evoloco
