@@ -1,0 +1,89 @@
+#include "logger/channel_stats.h"
+
+#include <algorithm>
+#include <limits>
+
+#include "logger/message_types.h"
+
+namespace evoloco {
+
+double ChannelStats::rate_hz() const {
+  if (messages < 2 || last_utime <= first_utime) return 0.0;
+  return static_cast<double>(messages - 1) * 1e6 / static_cast<double>(last_utime - first_utime);
+}
+
+ChannelStats& ChannelStatsTable::add(const std::string& channel, std::span<const uint8_t> payload,
+                                     int64_t recv_utime) {
+  ChannelStats& s = channels_[channel];
+  if (s.messages == 0) {
+    s.first_utime = recv_utime;
+    if (const MessageType* t = find_message_type(payload)) s.type = t->name;
+  }
+  ++s.messages;
+  s.bytes += static_cast<int64_t>(payload.size());
+  s.last_utime = recv_utime;
+  if (const auto h = peek_header(payload)) {
+    if (s.has_seq) {
+      if (h->seq > s.last_seq) {
+        s.seq_gaps += h->seq - s.last_seq - 1;
+      } else {
+        ++s.seq_resets;
+      }
+    }
+    s.has_seq = true;
+    s.last_seq = h->seq;
+  }
+  return s;
+}
+
+int64_t ChannelStatsTable::total_messages() const {
+  int64_t n = 0;
+  for (const auto& [_, s] : channels_) n += s.messages;
+  return n;
+}
+
+int64_t ChannelStatsTable::total_gaps() const {
+  int64_t n = 0;
+  for (const auto& [_, s] : channels_) n += s.seq_gaps;
+  return n;
+}
+
+int64_t ChannelStatsTable::total_dropped() const {
+  int64_t n = 0;
+  for (const auto& [_, s] : channels_) n += s.dropped;
+  return n;
+}
+
+int64_t ChannelStatsTable::duration_us() const {
+  int64_t first = std::numeric_limits<int64_t>::max();
+  int64_t last = std::numeric_limits<int64_t>::min();
+  for (const auto& [_, s] : channels_) {
+    if (s.messages == 0) continue;
+    first = std::min(first, s.first_utime);
+    last = std::max(last, s.last_utime);
+  }
+  return last >= first ? last - first : 0;
+}
+
+void ChannelStatsTable::print(std::FILE* out) const {
+  std::fprintf(out, "%-28s %-30s %9s %10s %12s %8s %6s %8s\n", "channel", "type", "messages",
+               "rate_hz", "bytes", "seq_gaps", "resets", "dropped");
+  int64_t bytes = 0;
+  for (const auto& [name, s] : channels_) {
+    const std::string gaps = s.has_seq ? std::to_string(s.seq_gaps) : "-";
+    const std::string resets = s.has_seq ? std::to_string(s.seq_resets) : "-";
+    std::fprintf(out, "%-28s %-30s %9lld %10.1f %12lld %8s %6s %8lld\n", name.c_str(),
+                 s.type.empty() ? "?" : s.type.c_str(), static_cast<long long>(s.messages),
+                 s.rate_hz(), static_cast<long long>(s.bytes), gaps.c_str(), resets.c_str(),
+                 static_cast<long long>(s.dropped));
+    bytes += s.bytes;
+  }
+  std::fprintf(out,
+               "total: %zu channels, %lld messages, %lld bytes, %.3f s, %lld seq gaps, "
+               "%lld dropped\n",
+               channels_.size(), static_cast<long long>(total_messages()),
+               static_cast<long long>(bytes), static_cast<double>(duration_us()) * 1e-6,
+               static_cast<long long>(total_gaps()), static_cast<long long>(total_dropped()));
+}
+
+}  // namespace evoloco

@@ -1,0 +1,48 @@
+#include "logger/log_summary.h"
+
+#include "logger/log_reader.h"
+#include "logger/run_info.h"
+
+namespace evoloco {
+
+LogSummary summarize_log(const std::filesystem::path& log) {
+  LogReader reader(log);
+  LogSummary s;
+  s.path = log;
+  while (auto ev = reader.next()) {
+    ++s.events;
+    s.channels.add(ev->channel, ev->data, ev->timestamp_us);
+    if (!s.run_info && ev->channel == kRunInfoChannel) {
+      run_info_t info;
+      if (info.decode(ev->data.data(), 0, static_cast<int>(ev->data.size())) >= 0) {
+        s.run_info = std::move(info);
+      }
+    }
+  }
+  s.valid_bytes = reader.valid_bytes();
+  s.file_size = reader.file_size();
+  s.error = reader.error();
+  return s;
+}
+
+void LogSummary::print(std::FILE* out) const {
+  std::fprintf(out, "log %s: %lld events, %lld bytes\n", path.c_str(),
+               static_cast<long long>(events), static_cast<long long>(file_size));
+  if (run_info) {
+    std::fprintf(out, "run: %s %s", run_info->process.c_str(), run_info->version.c_str());
+    for (const char* key : {"hostname", "robot", "archive_id"}) {
+      const std::string v = entry(*run_info, key);
+      if (!v.empty()) std::fprintf(out, ", %s %s", key, v.c_str());
+    }
+    std::fprintf(out, "\n");
+  } else {
+    std::fprintf(out, "run: no %s event\n", kRunInfoChannel);
+  }
+  channels.print(out);
+  if (error) {
+    std::fprintf(out, "error: %s (statistics cover the %lld valid bytes before it)\n",
+                 error->c_str(), static_cast<long long>(valid_bytes));
+  }
+}
+
+}  // namespace evoloco

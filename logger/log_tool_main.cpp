@@ -1,0 +1,203 @@
+// evoloco-log: tools over LCM log files.
+//   evoloco-log stats  LOG                   per-channel messages, rate, bytes, seq gaps
+//   evoloco-log export LOG --out DIR         one CSV per channel, every field decoded
+//   evoloco-log replay LOG [--speed S]       plays the log onto the bus
+//   evoloco-log verify LOG                   recomputes ROBOT_COMMAND from ROBOT_STATE
+// Exit status: 0 fine, 1 the log is truncated/corrupt (the valid part was processed) or verify
+// found a difference, 2 bad usage or input.
+#include <signal.h>
+
+#include <atomic>
+#include <cstdio>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "core/config/config.h"
+#include "core/robot/robot_model.h"
+#include "core/transport/lcm_bus.h"
+#include "logger/csv_export.h"
+#include "logger/log_summary.h"
+#include "logger/pd_hold_producer.h"
+#include "logger/replay.h"
+#include "logger/verify.h"
+
+namespace {
+
+using evoloco::Config;
+using evoloco::po::value;
+
+constexpr const char* kUsage =
+    "usage: evoloco-log COMMAND LOG [options]   (LOG may also be given as --log LOG)\n"
+    "commands:\n"
+    "  stats   per-channel messages, rate, bytes, seq gaps and the log's duration and run info\n"
+    "  export  decode every message of the project's types into OUT/<channel>.csv\n"
+    "  replay  play the log onto the LCM bus at a chosen speed and channel filter\n"
+    "  verify  feed ROBOT_STATE to a command producer and compare with the logged ROBOT_COMMAND\n"
+    "Run 'evoloco-log COMMAND --help' for a command's options.\n";
+
+std::atomic<bool> g_stop{false};
+void on_signal(int) {
+  g_stop.store(true);
+}
+
+void add_log_option(Config& cfg) {
+  cfg.options().add_options()("log", value<std::string>(), "the LCM log file");
+}
+
+std::string log_path(const Config& cfg) {
+  if (!cfg.has("log")) throw evoloco::ConfigError(cfg.program() + ": no LOG given (see --help)");
+  return cfg.get<std::string>("log");
+}
+
+void add_filter_options(Config& cfg) {
+  cfg.options().add_options()("channels", value<std::string>()->default_value(".*"),
+                              "regex of the channels to take (full match)")(
+      "exclude", value<std::string>()->default_value(""), "regex of channels to leave out");
+}
+
+evoloco::ChannelFilter filter(const Config& cfg) {
+  return evoloco::ChannelFilter(cfg.get<std::string>("channels"), cfg.get<std::string>("exclude"));
+}
+
+int cmd_stats(int argc, const char* const* argv) {
+  Config cfg("evoloco-log stats",
+             "summarises an LCM log: per channel messages, rate, bytes, seq "
+             "gaps (messages lost on the bus); duration; run info");
+  add_log_option(cfg);
+  if (!cfg.parse(argc, argv)) return 0;
+  const auto s = evoloco::summarize_log(log_path(cfg));
+  s.print(stdout);
+  return s.error ? 1 : 0;
+}
+
+int cmd_export(int argc, const char* const* argv) {
+  Config cfg("evoloco-log export",
+             "writes OUT/<channel>.csv per channel with every field of the project's types "
+             "(arrays as q[0].., archive cells in <channel>.cells.csv); foreign types are listed "
+             "and skipped");
+  add_log_option(cfg);
+  cfg.options().add_options()("out", value<std::string>(), "output directory");
+  add_filter_options(cfg);
+  if (!cfg.parse(argc, argv)) return 0;
+  if (!cfg.has("out")) throw evoloco::ConfigError("evoloco-log export: --out DIR is required");
+  const auto r = evoloco::export_csv(log_path(cfg), {cfg.get<std::string>("out"), filter(cfg)});
+  for (const auto& [file, rows] : r.files) {
+    std::printf("wrote %s (%lld rows)\n", file.c_str(), static_cast<long long>(rows));
+  }
+  for (const auto& [channel, n] : r.unknown_channels) {
+    std::printf("skipped %s: %lld messages of a type that is not the project's\n", channel.c_str(),
+                static_cast<long long>(n));
+  }
+  for (const auto& w : r.warnings)
+    std::fprintf(stderr, "evoloco-log export: warning: %s\n", w.c_str());
+  if (r.error) {
+    std::fprintf(stderr, "evoloco-log export: error: %s (exported the events before it)\n",
+                 r.error->c_str());
+    return 1;
+  }
+  return r.undecodable.empty() ? 0 : 1;
+}
+
+int cmd_replay(int argc, const char* const* argv) {
+  Config cfg("evoloco-log replay", "plays an LCM log onto the bus");
+  add_log_option(cfg);
+  cfg.options().add_options()(
+      "speed", value<double>()->default_value(1.0),
+      "playback speed: 1 real time, 2 twice as fast, 0 as fast as possible");
+  add_filter_options(cfg);
+  evoloco::add_bus_options(cfg.options());
+  if (!cfg.parse(argc, argv)) return 0;
+  const double speed = cfg.get_in_range<double>("speed", 0, 1e6);
+  evoloco::LcmBus bus(evoloco::bus_options(cfg));
+  ::signal(SIGINT, on_signal);
+  ::signal(SIGTERM, on_signal);
+  const auto r = evoloco::replay_log(log_path(cfg), bus, {speed, filter(cfg)}, &g_stop);
+  std::printf("published %lld events on %s (%lld filtered out)\n",
+              static_cast<long long>(r.published), bus.url().c_str(),
+              static_cast<long long>(r.skipped));
+  if (r.error) {
+    std::fprintf(stderr, "evoloco-log replay: error: %s (played the events before it)\n",
+                 r.error->c_str());
+    return 1;
+  }
+  return 0;
+}
+
+int cmd_verify(int argc, const char* const* argv) {
+  Config cfg("evoloco-log verify",
+             "feeds the logged ROBOT_STATE stream to a command producer and compares what it "
+             "computes with the logged ROBOT_COMMAND (paired by state_seq), reporting the first "
+             "difference. Producers: pd_hold (joint PD to the robot's nominal stance, "
+             "logger/pd_hold_producer.h). The controller producer comes with the controller "
+             "library.");
+  add_log_option(cfg);
+  cfg.options().add_options()                                                           //
+      ("producer", value<std::string>()->default_value("pd_hold"), "command producer")  //
+      ("robot", value<std::string>()->default_value("config/robots/anymal.ini"),
+       "robot description (pd_hold holds its nominal stance)")                              //
+      ("kp", value<double>()->default_value(80.0), "pd_hold stiffness, N m/rad")            //
+      ("kd", value<double>()->default_value(2.0), "pd_hold damping, N m s/rad")             //
+      ("tolerance", value<double>()->default_value(0.0), "absolute; 0: bit-exact")          //
+      ("compare_seq", value<bool>()->default_value(false), "also compare command seq")      //
+      ("compare_utime", value<bool>()->default_value(false), "also compare command utime")  //
+      ("state_channel", value<std::string>()->default_value("ROBOT_STATE"), "")             //
+      ("command_channel", value<std::string>()->default_value("ROBOT_COMMAND"), "");
+  if (!cfg.parse(argc, argv)) return 0;
+  const auto producer_name = cfg.get<std::string>("producer");
+  if (producer_name != "pd_hold") {
+    cfg.fail("producer",
+             "is not a known producer (known: pd_hold; the controller producer "
+             "arrives with the controller library)");
+  }
+  const auto robot =
+      evoloco::RobotModel::load(evoloco::resolve_project_path(cfg.get_path("robot")));
+  const auto& nominal = robot.nominal_q();
+  evoloco::PdHoldParams params{std::vector<double>(nominal.data(), nominal.data() + nominal.size()),
+                               cfg.get<double>("kp"), cfg.get<double>("kd")};
+  evoloco::CommandProducer producer{
+      .command_for =
+          [&](const evoloco::robot_state_t& s) -> std::optional<evoloco::joint_command_t> {
+        return evoloco::pd_hold_command(s, params);
+      },
+      .observe = {}};
+  evoloco::VerifyOptions options;
+  options.state_channel = cfg.get<std::string>("state_channel");
+  options.command_channel = cfg.get<std::string>("command_channel");
+  options.tolerance = cfg.get_in_range<double>("tolerance", 0, 1e300);
+  options.compare_seq = cfg.get<bool>("compare_seq");
+  options.compare_utime = cfg.get<bool>("compare_utime");
+  const auto r = evoloco::verify_commands(log_path(cfg), producer, options);
+  std::printf("%s\n%s\n", r.summary().c_str(), r.ok() ? "verify: OK" : "verify: FAILED");
+  return r.ok() ? 0 : 1;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return evoloco::run_main("evoloco-log", [&] {
+    if (argc < 2 || !std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h")) {
+      std::fputs(kUsage, argc < 2 ? stderr : stdout);
+      return argc < 2 ? 2 : 0;
+    }
+    const std::string command = argv[1];
+    // argv for the subcommand: "evoloco-log COMMAND" then its options; a bare first argument
+    // is the log file.
+    std::vector<std::string> args{"evoloco-log " + command};
+    for (int i = 2; i < argc; ++i) {
+      if (i == 2 && argv[i][0] != '-') {
+        args.push_back("--log");
+      }
+      args.push_back(argv[i]);
+    }
+    std::vector<const char*> sub;
+    for (const auto& a : args) sub.push_back(a.c_str());
+    const int n = static_cast<int>(sub.size());
+    if (command == "stats") return cmd_stats(n, sub.data());
+    if (command == "export") return cmd_export(n, sub.data());
+    if (command == "replay") return cmd_replay(n, sub.data());
+    if (command == "verify") return cmd_verify(n, sub.data());
+    std::fprintf(stderr, "evoloco-log: unknown command '%s'\n%s", command.c_str(), kUsage);
+    return 2;
+  });
+}

@@ -1,0 +1,128 @@
+#include "logger/verify.h"
+
+#include <cmath>
+#include <cstring>
+#include <map>
+#include <sstream>
+
+namespace evoloco {
+
+namespace {
+
+bool same(double a, double b, double tolerance) {
+  if (tolerance == 0.0) return std::memcmp(&a, &b, sizeof a) == 0 || a == b;  // NaN == NaN bits
+  return std::fabs(a - b) <= tolerance;
+}
+
+std::optional<CommandDifference> diff(const char* field, double logged, double computed,
+                                      double tolerance) {
+  if (same(logged, computed, tolerance)) return std::nullopt;
+  return CommandDifference{0, 0, field, logged, computed};
+}
+
+std::optional<CommandDifference> diff_array(const char* name, const std::vector<double>& logged,
+                                            const std::vector<double>& computed, double tolerance) {
+  for (size_t i = 0; i < logged.size() && i < computed.size(); ++i) {
+    if (!same(logged[i], computed[i], tolerance)) {
+      return CommandDifference{0, 0, std::string(name) + "[" + std::to_string(i) + "]", logged[i],
+                               computed[i]};
+    }
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
+std::optional<CommandDifference> compare_commands(const joint_command_t& logged,
+                                                  const joint_command_t& computed,
+                                                  const VerifyOptions& o) {
+  if (auto d = diff("state_seq", logged.state_seq, computed.state_seq, 0)) return d;
+  if (o.compare_utime) {
+    if (auto d = diff("utime", logged.utime, computed.utime, 0)) return d;
+  }
+  if (o.compare_seq) {
+    if (auto d = diff("seq", logged.seq, computed.seq, 0)) return d;
+  }
+  if (auto d = diff("mode", logged.mode, computed.mode, 0)) return d;
+  if (auto d = diff("num_joints", logged.num_joints, computed.num_joints, 0)) return d;
+  const std::pair<const char*, const std::vector<double> joint_command_t::*> arrays[] = {
+      {"tau_ff", &joint_command_t::tau_ff},
+      {"q_des", &joint_command_t::q_des},
+      {"qd_des", &joint_command_t::qd_des},
+      {"kp", &joint_command_t::kp},
+      {"kd", &joint_command_t::kd}};
+  for (const auto& [name, member] : arrays) {
+    if (auto d = diff_array(name, logged.*member, computed.*member, o.tolerance)) return d;
+  }
+  return std::nullopt;
+}
+
+VerifyResult verify_commands(const std::filesystem::path& log, const CommandProducer& producer,
+                             const VerifyOptions& options) {
+  VerifyResult r;
+  LogReader reader(log);
+  std::map<int64_t, joint_command_t> pending;  // computed, waiting for the logged command
+  int64_t newest_answered = INT64_MIN;
+  while (auto ev = reader.next()) {
+    const int size = static_cast<int>(ev->data.size());
+    if (ev->channel == options.state_channel) {
+      robot_state_t state;
+      if (state.decode(ev->data.data(), 0, size) != size) {
+        ++r.undecodable;
+        continue;
+      }
+      ++r.states;
+      if (auto cmd = producer.command_for(state)) pending[state.seq] = std::move(*cmd);
+    } else if (ev->channel == options.command_channel) {
+      joint_command_t logged;
+      if (logged.decode(ev->data.data(), 0, size) != size) {
+        ++r.undecodable;
+        continue;
+      }
+      ++r.commands_logged;
+      const auto it = pending.find(logged.state_seq);
+      if (it == pending.end()) {
+        ++r.unexpected;
+        continue;
+      }
+      ++r.compared;
+      if (auto d = compare_commands(logged, it->second, options)) {
+        if (!r.first_difference) {
+          d->state_seq = logged.state_seq;
+          d->log_offset = ev->offset;
+          r.first_difference = std::move(d);
+        }
+      } else {
+        ++r.matched;
+      }
+      newest_answered = std::max(newest_answered, logged.state_seq);
+      pending.erase(it);
+    } else if (producer.observe) {
+      producer.observe(*ev);
+    }
+  }
+  // Computed commands for states before the newest answered one should have been logged; the
+  // ones after it may simply not have reached the log before it ended.
+  for (const auto& [seq, _] : pending) {
+    if (seq < newest_answered) ++r.missing;
+  }
+  r.log_error = reader.error();
+  return r;
+}
+
+std::string VerifyResult::summary() const {
+  std::ostringstream s;
+  s.precision(17);
+  s << states << " states, " << commands_logged << " logged commands, " << compared << " compared, "
+    << matched << " equal, " << missing << " missing, " << unexpected << " unexpected";
+  if (undecodable) s << ", " << undecodable << " undecodable";
+  if (first_difference) {
+    const auto& d = *first_difference;
+    s << "\nfirst difference: command answering state seq " << d.state_seq << " (log byte offset "
+      << d.log_offset << "): " << d.field << " logged " << d.logged << ", computed " << d.computed;
+  }
+  if (log_error) s << "\nlog error: " << *log_error;
+  return s.str();
+}
+
+}  // namespace evoloco
