@@ -18,6 +18,11 @@ set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 
 add_compile_options(-Wall -Wextra)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  # GCC 12 reports false "may be used uninitialized" inside its own AVX-512 intrinsics when
+  # Eigen's vectorised kernels are inlined (-march=native on AVX-512 machines).
+  add_compile_options(-Wno-maybe-uninitialized)
+endif()
 if(EVOLOCO_NATIVE)
   add_compile_options(-march=native)
 endif()
