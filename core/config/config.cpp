@@ -140,6 +140,35 @@ bool Config::parse(int argc, const char* const argv[]) {
   return true;
 }
 
+void Config::parse_ini_text(const std::string& text, const std::string& source,
+                            const std::vector<std::string>& overrides, bool allow_unknown) {
+  std::vector<const char*> argv{program_.c_str()};
+  for (const auto& o : overrides) argv.push_back(o.c_str());
+  po::parsed_options cmdline(&options_);
+  try {
+    cmdline = po::command_line_parser(static_cast<int>(argv.size()), argv.data())
+                  .options(options_)
+                  .style(po::command_line_style::default_style &
+                         ~po::command_line_style::allow_guessing)
+                  .run();
+    po::store(cmdline, vm_);
+  } catch (const po::error& e) {
+    throw ConfigError(program_ + ": override for " + source + ": " + e.what());
+  }
+  for (const auto& opt : cmdline.options) origins_[opt.string_key] = "override";
+  std::istringstream in(text);
+  try {
+    const po::parsed_options parsed = po::parse_config_file(in, options_, allow_unknown);
+    for (const auto& opt : parsed.options) {
+      if (!origins_.count(opt.string_key) && !opt.unregistered) origins_[opt.string_key] = source;
+    }
+    po::store(parsed, vm_);
+    po::notify(vm_);
+  } catch (const po::error& e) {
+    throw ConfigError(program_ + ": in " + source + ": " + e.what());
+  }
+}
+
 std::string Config::origin(const std::string& key) const {
   const auto it = origins_.find(key);
   if (it != origins_.end()) return it->second;

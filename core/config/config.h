@@ -38,6 +38,12 @@ class Config {
   // Parses argv and the config file. Returns false when --help was printed (exit 0).
   bool parse(int argc, const char* const argv[]);
 
+  // Parses INI text instead (e.g. the configuration recorded in an archive): `overrides` are
+  // "--key value" pairs that win over the text; unknown keys are ignored when allow_unknown.
+  // Errors name `source`.
+  void parse_ini_text(const std::string& text, const std::string& source,
+                      const std::vector<std::string>& overrides = {}, bool allow_unknown = true);
+
   bool has(const std::string& key) const { return vm_.count(key) > 0; }
 
   template <class T>

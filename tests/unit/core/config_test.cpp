@@ -162,5 +162,23 @@ TEST(Config, EffectiveTextRoundTrips) {
   EXPECT_EQ(g.cfg.get<std::string>("control.mode"), "real-time");
 }
 
+TEST(Config, IniTextWithOverridesAndUnknownKeys) {
+  Fixture f({});
+  f.cfg.parse_ini_text("seed = 5\nbudget = 3\n[control]\nrate = 200\nmode = lockstep\n", "archive",
+                       {"--control.mode", "real-time"});
+  EXPECT_EQ(f.cfg.get<int64_t>("seed"), 5);
+  EXPECT_EQ(f.cfg.get<double>("control.rate"), 200);
+  EXPECT_EQ(f.cfg.origin("control.rate"), "archive");
+  EXPECT_EQ(f.cfg.get<std::string>("control.mode"), "real-time");  // the override wins
+  Fixture g({});
+  try {
+    g.cfg.parse_ini_text("[control]\nrate = fast\n", "archive abc");
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("archive abc"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("fast"), std::string::npos) << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace evoloco
