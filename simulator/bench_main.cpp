@@ -48,21 +48,20 @@ int main(int argc, char** argv) {
                "Times the ODE robot standing under joint PD with both ODE steppers.",
                "config/simulator.ini");
     add_simulator_options(cfg.options());
-    cfg.options().add_options()
-        ("bench.seconds", po::value<double>()->default_value(10.0),
-         "s of simulated time per stepper")
-        ("bench.repeats", po::value<int>()->default_value(3), "runs per stepper (best is kept)")
-        ("bench.kp", po::value<double>()->default_value(200.0), "N m/rad")
-        ("bench.kd", po::value<double>()->default_value(4.0), "N m s/rad");
+    cfg.options().add_options()("bench.seconds", po::value<double>()->default_value(10.0),
+                                "s of simulated time per stepper")(
+        "bench.repeats", po::value<int>()->default_value(3), "runs per stepper (best is kept)")(
+        "bench.kp", po::value<double>()->default_value(200.0), "N m/rad")(
+        "bench.kd", po::value<double>()->default_value(4.0), "N m s/rad");
     // The process's own options may be in the shared INI file: accept and ignore them.
-    cfg.options().add_options()
-        ("sim.mode", po::value<std::string>(), "")("sim.publish_every", po::value<int>(), "")
-        ("sim.duration", po::value<double>(), "")("sim.report_period", po::value<double>(), "")
-        ("lockstep.timeout_ms", po::value<int>(), "")("lockstep.on_timeout", po::value<std::string>(), "")
-        ("lockstep.resend_ms", po::value<int>(), "")("push.force", po::value<std::string>(), "")
-        ("push.duration", po::value<double>(), "")("push.at", po::value<double>(), "")
-        ("realtime.fifo_priority", po::value<int>(), "")("lcm.url", po::value<std::string>(), "")
-        ("lcm.channel_suffix", po::value<std::string>(), "");
+    cfg.options().add_options()("sim.mode", po::value<std::string>(), "")(
+        "sim.publish_every", po::value<int>(), "")("sim.duration", po::value<double>(), "")(
+        "sim.report_period", po::value<double>(), "")("lockstep.timeout_ms", po::value<int>(), "")(
+        "lockstep.on_timeout", po::value<std::string>(), "")(
+        "lockstep.resend_ms", po::value<int>(), "")("push.force", po::value<std::string>(), "")(
+        "push.duration", po::value<double>(), "")("push.at", po::value<double>(), "")(
+        "realtime.fifo_priority", po::value<int>(), "")("lcm.url", po::value<std::string>(), "")(
+        "lcm.channel_suffix", po::value<std::string>(), "");
     if (!cfg.parse(argc, argv)) return 0;
     SimulatorParams params = simulator_params(cfg);
     const RobotModel robot = load_robot(cfg);
@@ -85,9 +84,8 @@ int main(int argc, char** argv) {
         if (f.steps_per_s > best.steps_per_s) best = f;
       }
       char name[64];
-      std::snprintf(name, sizeof name, "%s", stepper == Stepper::kStep
-                                                 ? "dWorldStep"
-                                                 : "dWorldQuickStep");
+      std::snprintf(name, sizeof name, "%s",
+                    stepper == Stepper::kStep ? "dWorldStep" : "dWorldQuickStep");
       if (stepper == Stepper::kQuickStep) {
         std::snprintf(name, sizeof name, "dWorldQuickStep (%d it)", params.world.quick_iterations);
       }

@@ -14,7 +14,9 @@
 
 namespace {
 volatile std::sig_atomic_t g_stop = 0;
-void on_signal(int) { g_stop = 1; }
+void on_signal(int) {
+  g_stop = 1;
+}
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -26,28 +28,28 @@ int main(int argc, char** argv) {
                "config/simulator.ini");
     add_simulator_options(cfg.options());
     add_bus_options(cfg.options());
-    cfg.options().add_options()
-        ("sim.mode", po::value<std::string>()->default_value("real-time"),
-         "real-time (paced to CLOCK_MONOTONIC) or lockstep (steps when state k is answered)")
-        ("sim.publish_every", po::value<int>()->default_value(1),
-         "physics steps per published ROBOT_STATE")
-        ("sim.duration", po::value<double>()->default_value(0.0),
-         "s of simulated time, then exit; 0: run until SIGINT/SIGTERM")
-        ("sim.report_period", po::value<double>()->default_value(5.0),
-         "s between status reports on stderr (0: only at exit)")
-        ("lockstep.timeout_ms", po::value<int>()->default_value(2000),
-         "ms without the command answering the published state")
-        ("lockstep.on_timeout", po::value<std::string>()->default_value("exit"),
-         "exit (status 3) or wait (warn and keep waiting)")
-        ("lockstep.resend_ms", po::value<int>()->default_value(100),
-         "ms between re-sends of the awaited state")
-        ("push.force", po::value<std::string>()->default_value("0 0 0"),
-         "N, world frame: scripted push at the trunk COM")
-        ("push.duration", po::value<double>()->default_value(0.0), "s, scripted push duration")
-        ("push.at", po::value<double>()->default_value(-1.0),
-         "s of simulated time of the scripted push; < 0: none")
-        ("realtime.fifo_priority", po::value<int>()->default_value(0),
-         "SCHED_FIFO priority (1-99) with mlockall; 0: normal scheduling");
+    cfg.options().add_options()(
+        "sim.mode", po::value<std::string>()->default_value("real-time"),
+        "real-time (paced to CLOCK_MONOTONIC) or lockstep (steps when state k is answered)")(
+        "sim.publish_every", po::value<int>()->default_value(1),
+        "physics steps per published ROBOT_STATE")(
+        "sim.duration", po::value<double>()->default_value(0.0),
+        "s of simulated time, then exit; 0: run until SIGINT/SIGTERM")(
+        "sim.report_period", po::value<double>()->default_value(5.0),
+        "s between status reports on stderr (0: only at exit)")(
+        "lockstep.timeout_ms", po::value<int>()->default_value(2000),
+        "ms without the command answering the published state")(
+        "lockstep.on_timeout", po::value<std::string>()->default_value("exit"),
+        "exit (status 3) or wait (warn and keep waiting)")(
+        "lockstep.resend_ms", po::value<int>()->default_value(100),
+        "ms between re-sends of the awaited state")(
+        "push.force", po::value<std::string>()->default_value("0 0 0"),
+        "N, world frame: scripted push at the trunk COM")(
+        "push.duration", po::value<double>()->default_value(0.0), "s, scripted push duration")(
+        "push.at", po::value<double>()->default_value(-1.0),
+        "s of simulated time of the scripted push; < 0: none")(
+        "realtime.fifo_priority", po::value<int>()->default_value(0),
+        "SCHED_FIFO priority (1-99) with mlockall; 0: normal scheduling");
     if (!cfg.parse(argc, argv)) return 0;
 
     NodeOptions node;
@@ -86,8 +88,8 @@ int main(int argc, char** argv) {
       sched_param sp{};
       sp.sched_priority = priority;
       if (sched_setscheduler(0, SCHED_FIFO, &sp) != 0 || mlockall(MCL_CURRENT | MCL_FUTURE) != 0) {
-        std::fprintf(stderr, "evoloco-simulator: warning: SCHED_FIFO %d / mlockall: %s\n",
-                     priority, std::strerror(errno));
+        std::fprintf(stderr, "evoloco-simulator: warning: SCHED_FIFO %d / mlockall: %s\n", priority,
+                     std::strerror(errno));
       }
     }
     struct sigaction sa {};

@@ -29,8 +29,12 @@ void ensure_ode_for_this_thread() {
 constexpr intptr_t kTagTrunk = -1;
 constexpr intptr_t kTagOther = -2;
 
-void set_tag(dGeomID g, intptr_t tag) { dGeomSetData(g, reinterpret_cast<void*>(tag)); }
-intptr_t tag_of(dGeomID g) { return reinterpret_cast<intptr_t>(dGeomGetData(g)); }
+void set_tag(dGeomID g, intptr_t tag) {
+  dGeomSetData(g, reinterpret_cast<void*>(tag));
+}
+intptr_t tag_of(dGeomID g) {
+  return reinterpret_cast<intptr_t>(dGeomGetData(g));
+}
 
 Eigen::Isometry3d to_eigen(const urdf::Pose& pose) {
   Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
@@ -57,7 +61,9 @@ void set_body_pose(dBodyID b, const Eigen::Vector3d& com_world, const Eigen::Mat
   dBodySetQuaternion(b, q);
 }
 
-Eigen::Vector3d to_vec(const dReal* v) { return {v[0], v[1], v[2]}; }
+Eigen::Vector3d to_vec(const dReal* v) {
+  return {v[0], v[1], v[2]};
+}
 
 }  // namespace
 
@@ -165,7 +171,8 @@ OdeWorld::OdeWorld(const RobotModel& robot, const WorldParams& params) : params_
     auto& s = sums[links_[l].body];
     s.m += inertial->mass;
     s.first_moment += inertial->mass * body_to_inertial.translation();
-    s.parts.emplace_back(inertial->mass, body_to_inertial.translation(), r * i_urdf * r.transpose());
+    s.parts.emplace_back(inertial->mass, body_to_inertial.translation(),
+                         r * i_urdf * r.transpose());
   }
   for (size_t bi = 0; bi < bodies_.size(); ++bi) {
     Body& b = bodies_[bi];
@@ -236,6 +243,7 @@ OdeWorld::OdeWorld(const RobotModel& robot, const WorldParams& params) : params_
       const dReal* p = dGeomGetOffsetPosition(g);
       if ((to_vec(p) - foot.centre_body).norm() < 1e-3) {
         set_tag(g, tag);
+        foot.radius = dGeomSphereGetRadius(g);
         has_sphere = true;
       }
     }
@@ -276,8 +284,8 @@ OdeWorld::~OdeWorld() = default;
 
 void OdeWorld::reset(const Eigen::Isometry3d& base_pose_world, const Eigen::VectorXd& q) {
   if (q.size() != num_joints()) {
-    throw SimulatorError("reset: " + std::to_string(q.size()) + " joint positions given, the robot has " +
-                         std::to_string(num_joints()));
+    throw SimulatorError("reset: " + std::to_string(q.size()) +
+                         " joint positions given, the robot has " + std::to_string(num_joints()));
   }
   for (size_t l = 0; l < links_.size(); ++l) {
     const LinkNode& n = links_[l];
@@ -311,7 +319,9 @@ void OdeWorld::reset(const Eigen::Isometry3d& base_pose_world, const Eigen::Vect
   steps_ = 0;
 }
 
-void OdeWorld::set_joint_torques(const Eigen::VectorXd& tau) { tau_ = tau; }
+void OdeWorld::set_joint_torques(const Eigen::VectorXd& tau) {
+  tau_ = tau;
+}
 
 void OdeWorld::add_base_force_world(const Eigen::Vector3d& force_world) {
   base_force_world_ += force_world;
@@ -401,7 +411,9 @@ Eigen::Isometry3d OdeWorld::body_link_pose(int body) const {
   return t;
 }
 
-Eigen::Isometry3d OdeWorld::base_pose_world() const { return body_link_pose(0); }
+Eigen::Isometry3d OdeWorld::base_pose_world() const {
+  return body_link_pose(0);
+}
 
 Eigen::Vector3d OdeWorld::base_linvel_world() const {
   const Eigen::Vector3d p = base_pose_world().translation();
@@ -435,4 +447,14 @@ Eigen::Vector3d OdeWorld::foot_velocity_world(int foot) const {
   return to_vec(v);
 }
 
+}  // namespace evoloco
+
+namespace evoloco {
+Eigen::Vector3d OdeWorld::foot_contact_point_velocity_world(int foot) const {
+  const Eigen::Vector3d bottom =
+      foot_position_world(foot) - Eigen::Vector3d(0, 0, feet_[foot].radius);
+  dVector3 v;
+  dBodyGetPointVel(bodies_[feet_[foot].body].id, bottom.x(), bottom.y(), bottom.z(), v);
+  return to_vec(v);
+}
 }  // namespace evoloco

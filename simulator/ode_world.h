@@ -37,19 +37,19 @@ class SimulatorError : public std::runtime_error {
 enum class Stepper { kStep, kQuickStep };  // dWorldStep (exact LCP) or dWorldQuickStep (PGS)
 
 struct WorldParams {
-  double dt_s = 0.001;                     // s, physics step
+  double dt_s = 0.001;  // s, physics step
   Stepper stepper = Stepper::kStep;
-  int quick_iterations = 20;               // dWorldQuickStep iterations
+  int quick_iterations = 20;                   // dWorldQuickStep iterations
   Eigen::Vector3d gravity_world{0, 0, -9.81};  // m/s^2
-  double world_cfm = 1e-10;                // constraint force mixing of joints
-  double world_erp = 0.2;                  // error reduction of joints
-  double mu = 1.0;                         // Coulomb friction coefficient foot/trunk - ground
-  double contact_cfm = 1e-5;               // contact softness (CFM)
-  double contact_erp = 0.2;                // contact error reduction
-  double surface_layer_m = 0.001;          // m, allowed penetration before correction
-  double max_correcting_vel = 1.0;         // m/s, cap on contact correction velocity
-  int max_contacts_per_pair = 4;           // contact points per geom pair
-  bool joint_limits = true;                // hinge stops at the URDF limits
+  double world_cfm = 1e-10;                    // constraint force mixing of joints
+  double world_erp = 0.2;                      // error reduction of joints
+  double mu = 1.0;                             // Coulomb friction coefficient foot/trunk - ground
+  double contact_cfm = 1e-5;                   // contact softness (CFM)
+  double contact_erp = 0.2;                    // contact error reduction
+  double surface_layer_m = 0.001;              // m, allowed penetration before correction
+  double max_correcting_vel = 1.0;             // m/s, cap on contact correction velocity
+  int max_contacts_per_pair = 4;               // contact points per geom pair
+  bool joint_limits = true;                    // hinge stops at the URDF limits
 };
 
 class OdeWorld {
@@ -80,14 +80,17 @@ class OdeWorld {
   double total_mass() const { return total_mass_; }
   const std::vector<std::string>& warnings() const { return warnings_; }
 
-  void joint_positions(Eigen::VectorXd& q) const;   // rad
-  void joint_velocities(Eigen::VectorXd& qd) const;  // rad/s
-  Eigen::Isometry3d base_pose_world() const;        // trunk frame (URDF link origin)
-  Eigen::Vector3d base_linvel_world() const;        // m/s, trunk origin
-  Eigen::Vector3d base_angvel_body() const;         // rad/s, trunk frame
-  Eigen::Vector3d base_com_world() const;           // m, trunk body COM
+  void joint_positions(Eigen::VectorXd& q) const;       // rad
+  void joint_velocities(Eigen::VectorXd& qd) const;     // rad/s
+  Eigen::Isometry3d base_pose_world() const;            // trunk frame (URDF link origin)
+  Eigen::Vector3d base_linvel_world() const;            // m/s, trunk origin
+  Eigen::Vector3d base_angvel_body() const;             // rad/s, trunk frame
+  Eigen::Vector3d base_com_world() const;               // m, trunk body COM
   Eigen::Vector3d foot_position_world(int foot) const;  // m, foot sphere centre
   Eigen::Vector3d foot_velocity_world(int foot) const;  // m/s, foot sphere centre
+  // m/s, velocity of the foot's material point at the bottom of its sphere (the contact point on
+  // flat ground): its horizontal part is the sliding speed, zero while the foot rolls or sticks.
+  Eigen::Vector3d foot_contact_point_velocity_world(int foot) const;
 
   // Contacts of the last step.
   bool foot_contact(int foot) const { return feet_[foot].contact; }
@@ -107,10 +110,10 @@ class OdeWorld {
   };
 
   struct Body {
-    std::string link;              // URDF link that is the body's frame (plus merged fixed links)
+    std::string link;  // URDF link that is the body's frame (plus merged fixed links)
     dBodyID id = nullptr;
-    Eigen::Vector3d com_link;      // m, COM in the link frame
-    Eigen::Isometry3d zero_pose;   // link frame in the trunk frame at q = 0
+    Eigen::Vector3d com_link;     // m, COM in the link frame
+    Eigen::Isometry3d zero_pose;  // link frame in the trunk frame at q = 0
   };
   struct Joint {
     dJointID id = nullptr;
@@ -119,22 +122,23 @@ class OdeWorld {
   };
   struct Foot {
     int body = -1;
-    Eigen::Vector3d centre_body;   // m, sphere centre in the ODE body frame
+    Eigen::Vector3d centre_body;  // m, sphere centre in the ODE body frame
+    double radius = 0;            // m
     bool contact = false;
     Eigen::Vector3d force_world = Eigen::Vector3d::Zero();
   };
   struct Feedback {
-    int foot = -1;    // foot index
+    int foot = -1;      // foot index
     bool first = true;  // foot is body 1 of the contact joint
     dJointFeedback fb{};
   };
   // Per link (URDF link name index), how to get its pose from the joint angles.
   struct LinkNode {
-    int body = -1;                 // body the link belongs to
-    int parent_link = -1;          // -1: trunk
-    int joint = -1;                // robot joint index of the parent joint, -1 when fixed/none
+    int body = -1;                      // body the link belongs to
+    int parent_link = -1;               // -1: trunk
+    int joint = -1;                     // robot joint index of the parent joint, -1 when fixed/none
     Eigen::Isometry3d parent_to_joint;  // URDF joint origin
-    Eigen::Vector3d axis;          // joint axis in the joint frame
+    Eigen::Vector3d axis;               // joint axis in the joint frame
   };
 
   static void near_callback(void* data, dGeomID o1, dGeomID o2);
@@ -146,10 +150,10 @@ class OdeWorld {
   std::unique_ptr<dxSpace, SpaceDeleter> space_;
   std::unique_ptr<dxJointGroup, JointGroupDeleter> contacts_;
   dGeomID ground_ = nullptr;
-  std::vector<Body> bodies_;          // bodies_[0] is the trunk
-  std::vector<Joint> joints_;         // robot joint order
-  std::vector<Foot> feet_;            // robot foot order
-  std::vector<LinkNode> links_;       // trunk first, parents before children
+  std::vector<Body> bodies_;     // bodies_[0] is the trunk
+  std::vector<Joint> joints_;    // robot joint order
+  std::vector<Foot> feet_;       // robot foot order
+  std::vector<LinkNode> links_;  // trunk first, parents before children
   std::vector<Eigen::Isometry3d> link_pose_scratch_;
   std::vector<dContact> contact_scratch_;
   std::array<Feedback, 64> feedback_{};  // contact feedback slots reused every step

@@ -47,20 +47,21 @@ void SimNode::on_control(const sim_control_t& msg) {
     case sim_control_t::COMMAND_RESET: {
       const int n = sim_.robot().num_joints();
       if (msg.num_joints != 0 && msg.num_joints != n) {
-        std::fprintf(stderr, "%s: SIM_CONTROL reset ignored: %d joint positions, the robot has %d\n",
+        std::fprintf(stderr,
+                     "%s: SIM_CONTROL reset ignored: %d joint positions, the robot has %d\n",
                      kProgram, msg.num_joints, n);
         return;
       }
-      const bool nominal_pose = msg.base_pos_world[0] == 0 && msg.base_pos_world[1] == 0 &&
-                                msg.base_pos_world[2] == 0;
+      const bool nominal_pose =
+          msg.base_pos_world[0] == 0 && msg.base_pos_world[1] == 0 && msg.base_pos_world[2] == 0;
       if (nominal_pose && msg.num_joints == 0) {
         sim_.reset();
       } else {
         Eigen::Isometry3d base = Eigen::Isometry3d::Identity();
         base.translation() << msg.base_pos_world[0], msg.base_pos_world[1], msg.base_pos_world[2];
         if (nominal_pose) {
-          base.translation().z() = sim_.robot().srbd_parameters().base_height +
-                                   sim_.params().start_clearance_m;
+          base.translation().z() =
+              sim_.robot().srbd_parameters().base_height + sim_.params().start_clearance_m;
         }
         const Eigen::Quaterniond q(msg.base_quat_world[0], msg.base_quat_world[1],
                                    msg.base_quat_world[2], msg.base_quat_world[3]);
@@ -72,8 +73,12 @@ void SimNode::on_control(const sim_control_t& msg) {
       reset_requested_ = true;
       break;
     }
-    case sim_control_t::COMMAND_PAUSE: paused_ = true; break;
-    case sim_control_t::COMMAND_RESUME: paused_ = false; break;
+    case sim_control_t::COMMAND_PAUSE:
+      paused_ = true;
+      break;
+    case sim_control_t::COMMAND_RESUME:
+      paused_ = false;
+      break;
     case sim_control_t::COMMAND_PUSH:
       sim_.push({msg.push_force_world[0], msg.push_force_world[1], msg.push_force_world[2]},
                 msg.push_duration_s);
@@ -138,8 +143,8 @@ void SimNode::report(const char* when) const {
 int SimNode::run(const volatile std::sig_atomic_t& stop) {
   start_wall_ns_ = monotonic_ns();
   start_sim_s_ = sim_.time_s();
-  const int status = options_.mode == NodeOptions::Mode::kRealTime ? run_realtime(stop)
-                                                                    : run_lockstep(stop);
+  const int status =
+      options_.mode == NodeOptions::Mode::kRealTime ? run_realtime(stop) : run_lockstep(stop);
   report(status == 0 ? "exit" : "exit after error");
   return status;
 }

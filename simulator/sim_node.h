@@ -23,15 +23,15 @@ namespace evoloco {
 struct NodeOptions {
   enum class Mode { kRealTime, kLockstep };
   Mode mode = Mode::kRealTime;
-  int publish_every = 1;          // physics steps per published state
-  double duration_s = 0;          // s of simulated time, then exit 0; 0: run until a signal
-  double report_s = 5;            // s of wall time between stderr reports (0: only at exit)
-  int lockstep_timeout_ms = 2000; // no answer for this long: error (or warning, see below)
-  int lockstep_resend_ms = 100;   // re-send the awaited state this often
+  int publish_every = 1;           // physics steps per published state
+  double duration_s = 0;           // s of simulated time, then exit 0; 0: run until a signal
+  double report_s = 5;             // s of wall time between stderr reports (0: only at exit)
+  int lockstep_timeout_ms = 2000;  // no answer for this long: error (or warning, see below)
+  int lockstep_resend_ms = 100;    // re-send the awaited state this often
   bool lockstep_exit_on_timeout = true;
   Eigen::Vector3d push_force_world = Eigen::Vector3d::Zero();  // N, scripted push
-  double push_duration_s = 0;     // s
-  double push_at_s = -1;          // s of simulated time; < 0: no scripted push
+  double push_duration_s = 0;                                  // s
+  double push_at_s = -1;  // s of simulated time; < 0: no scripted push
 };
 
 class SimNode {

@@ -30,12 +30,18 @@ void copy_into(const std::vector<double>& from, Eigen::VectorXd& to) {
 
 const char* to_string(CommandVerdict verdict) {
   switch (verdict) {
-    case CommandVerdict::kAccepted: return "accepted";
-    case CommandVerdict::kWrongSize: return "wrong joint count or mode";
-    case CommandVerdict::kNonFinite: return "non-finite value";
-    case CommandVerdict::kBadGain: return "negative kp or kd";
-    case CommandVerdict::kOutOfOrder: return "seq not increasing";
-    case CommandVerdict::kStale: return "answers a state too old or not yet published";
+    case CommandVerdict::kAccepted:
+      return "accepted";
+    case CommandVerdict::kWrongSize:
+      return "wrong joint count or mode";
+    case CommandVerdict::kNonFinite:
+      return "non-finite value";
+    case CommandVerdict::kBadGain:
+      return "negative kp or kd";
+    case CommandVerdict::kOutOfOrder:
+      return "seq not increasing";
+    case CommandVerdict::kStale:
+      return "answers a state too old or not yet published";
   }
   return "?";
 }
@@ -45,6 +51,10 @@ Simulator::Simulator(RobotModel robot, const SimulatorParams& params)
       params_(params),
       world_(robot_, params.world),
       n_(robot_.num_joints()) {
+  state_ = robot_state_t{};  // LCM structs do not initialise their members
+  state_.flags = 0;
+  state_.rejected_stale = state_.rejected_out_of_order = state_.rejected_nonfinite = 0;
+  state_.rejected_size = state_.rejected_gains = 0;
   for (auto* v : {&tau_ff_, &q_des_, &qd_des_, &kp_, &kd_, &q_, &qd_, &tau_}) {
     *v = Eigen::VectorXd::Zero(n_);
   }
@@ -82,19 +92,19 @@ void Simulator::reset(const Eigen::Isometry3d& base_pose_world, const Eigen::Vec
   update_state();
 }
 
-int64_t Simulator::sim_clock_us() const { return std::llround(world_.time_s() * 1e6); }
+int64_t Simulator::sim_clock_us() const {
+  return std::llround(world_.time_s() * 1e6);
+}
 
 CommandVerdict Simulator::validate(const joint_command_t& c) const {
-  const auto sized = [&](const std::vector<double>& v) {
-    return static_cast<int>(v.size()) == n_;
-  };
+  const auto sized = [&](const std::vector<double>& v) { return static_cast<int>(v.size()) == n_; };
   if (c.num_joints != n_ || !sized(c.tau_ff) || !sized(c.q_des) || !sized(c.qd_des) ||
       !sized(c.kp) || !sized(c.kd) ||
       (c.mode != joint_command_t::MODE_DAMPING && c.mode != joint_command_t::MODE_IMPEDANCE)) {
     return CommandVerdict::kWrongSize;
   }
-  if (!all_finite(c.tau_ff) || !all_finite(c.q_des) || !all_finite(c.qd_des) ||
-      !all_finite(c.kp) || !all_finite(c.kd)) {
+  if (!all_finite(c.tau_ff) || !all_finite(c.q_des) || !all_finite(c.qd_des) || !all_finite(c.kp) ||
+      !all_finite(c.kd)) {
     return CommandVerdict::kNonFinite;
   }
   if (!all_non_negative(c.kp) || !all_non_negative(c.kd)) return CommandVerdict::kBadGain;
@@ -107,12 +117,23 @@ CommandVerdict Simulator::validate(const joint_command_t& c) const {
 
 void Simulator::reject(CommandVerdict verdict, const joint_command_t& c) {
   switch (verdict) {
-    case CommandVerdict::kWrongSize: ++state_.rejected_size; break;
-    case CommandVerdict::kNonFinite: ++state_.rejected_nonfinite; break;
-    case CommandVerdict::kBadGain: ++state_.rejected_gains; break;
-    case CommandVerdict::kOutOfOrder: ++state_.rejected_out_of_order; break;
-    case CommandVerdict::kStale: ++state_.rejected_stale; break;
-    case CommandVerdict::kAccepted: return;
+    case CommandVerdict::kWrongSize:
+      ++state_.rejected_size;
+      break;
+    case CommandVerdict::kNonFinite:
+      ++state_.rejected_nonfinite;
+      break;
+    case CommandVerdict::kBadGain:
+      ++state_.rejected_gains;
+      break;
+    case CommandVerdict::kOutOfOrder:
+      ++state_.rejected_out_of_order;
+      break;
+    case CommandVerdict::kStale:
+      ++state_.rejected_stale;
+      break;
+    case CommandVerdict::kAccepted:
+      return;
   }
   state_.flags |= robot_state_t::FLAG_CMD_REJECTED;
   state_.reject_text = "command seq " + std::to_string(c.seq) + " (state_seq " +
@@ -150,8 +171,8 @@ void Simulator::push(const Eigen::Vector3d& force_world, double duration_s) {
 }
 
 void Simulator::compute_torques(int64_t clock_us) {
-  const bool tripped = !have_command_ || clock_us - command_clock_us_ >
-                                             std::llround(params_.watchdog_s * 1e6);
+  const bool tripped =
+      !have_command_ || clock_us - command_clock_us_ > std::llround(params_.watchdog_s * 1e6);
   if (tripped) {
     state_.flags |= robot_state_t::FLAG_WATCHDOG;
   } else {
@@ -172,7 +193,9 @@ void Simulator::compute_torques(int64_t clock_us) {
   }
 }
 
-void Simulator::step() { step(sim_clock_us()); }
+void Simulator::step() {
+  step(sim_clock_us());
+}
 
 void Simulator::step(int64_t clock_us) {
   compute_torques(clock_us);

@@ -26,11 +26,11 @@ namespace evoloco {
 
 struct SimulatorParams {
   WorldParams world;
-  double watchdog_s = 0.020;      // s without an accepted command -> damping
-  double damping_kd = 2.0;        // N m s/rad, damping mode: tau = -kd qd
-  int64_t max_state_age = 10;     // a command answering a state older than newest - this is stale
-  double fall_tilt_rad = 1.0;     // rad, trunk z axis from vertical beyond this: fallen
-  double start_clearance_m = 0.0; // m, feet above the ground at reset()
+  double watchdog_s = 0.020;       // s without an accepted command -> damping
+  double damping_kd = 2.0;         // N m s/rad, damping mode: tau = -kd qd
+  int64_t max_state_age = 10;      // a command answering a state older than newest - this is stale
+  double fall_tilt_rad = 1.0;      // rad, trunk z axis from vertical beyond this: fallen
+  double start_clearance_m = 0.0;  // m, feet above the ground at reset()
 };
 
 enum class CommandVerdict { kAccepted, kWrongSize, kNonFinite, kBadGain, kOutOfOrder, kStale };
