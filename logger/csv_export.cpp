@@ -126,8 +126,10 @@ ExportResult export_csv(const fs::path& log, const ExportOptions& options) {
     t.out = std::make_unique<std::ofstream>(t.path, std::ios::binary | std::ios::trunc);
     if (!*t.out) throw std::runtime_error("cannot write '" + t.path.string() + "'");
     std::string header;
-    for (size_t i = 0; i < t.columns.size(); ++i)
-      header += (i ? "," : "") + csv_escape(t.columns[i]);
+    for (size_t i = 0; i < t.columns.size(); ++i) {
+      if (i) header += ',';
+      header += csv_escape(t.columns[i]);
+    }
     *t.out << header << '\n';
   };
   for (auto& [channel, t] : tables.main) open(t, csv_file_stem(channel));

@@ -105,6 +105,8 @@ void flatten_fields(const robot_state_t& m, RowBuilder& r) {
   r.field("rejected_out_of_order", m.rejected_out_of_order);
   r.field("rejected_nonfinite", m.rejected_nonfinite);
   r.field("rejected_size", m.rejected_size);
+  r.field("rejected_gains", m.rejected_gains);
+  r.field("reject_text", m.reject_text);
 }
 
 void flatten_fields(const joint_command_t& m, RowBuilder& r) {

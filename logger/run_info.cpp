@@ -34,7 +34,10 @@ run_info_t make_run_info(const std::string& process, int argc, const char* const
   set_entry(info, "hostname", host);
   set_entry(info, "pid", std::to_string(getpid()));
   std::string cmd;
-  for (int i = 0; i < argc; ++i) cmd += (i ? " " : "") + std::string(argv[i]);
+  for (int i = 0; i < argc; ++i) {
+    if (i) cmd += ' ';
+    cmd += argv[i];
+  }
   set_entry(info, "command_line", cmd);
   set_entry(info, "version.evoloco", evoloco_version());
   set_entry(info, "version.boost",
