@@ -4,3 +4,5 @@ list(FILTER CONTROLLER_SOURCES EXCLUDE REGEX "_main\\.cpp$")
 add_library(controller STATIC ${CONTROLLER_SOURCES})
 target_include_directories(controller PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(controller PUBLIC core)
+
+add_subdirectory(tracking)

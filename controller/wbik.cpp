@@ -103,6 +103,30 @@ void Wbik::task_jacobian(const BasePose& base, const Eigen::VectorXd& q, QpMatri
   }
 }
 
+void Wbik::solve_velocity(const BasePose& base, const Eigen::VectorXd& q,
+                          const Eigen::Vector3d& base_vel_world,
+                          const Eigen::Vector3d& base_angvel_world,
+                          const std::array<Eigen::Vector3d, kMaxWbikLegs>& foot_vel_world,
+                          Eigen::VectorXd& qd) {
+  task_jacobian(base, q, H_);
+  b_.segment<3>(0) = base_vel_world;
+  b_.segment<3>(3) = base_angvel_world;
+  for (int i = 0; i < num_legs_; ++i) b_.segment<3>(6 + 3 * i) = foot_vel_world[i];
+  G_.noalias() = H_.transpose() * w_.asDiagonal() * H_;
+  G_.diagonal().array() += options_.damping;
+  g_.noalias() = -(H_.transpose() * w_.asDiagonal() * b_);
+  const double inf = std::numeric_limits<double>::infinity();
+  lo_.head<6>().setConstant(-inf);
+  hi_.head<6>().setConstant(inf);
+  for (int j = 0; j < num_joints_; ++j) {
+    lo_[6 + j] = -v_max_[j];
+    hi_[6 + j] = v_max_[j];
+  }
+  x_.setZero(6 + num_joints_);
+  solve_box_qp(G_, g_, lo_, hi_, x_);
+  for (int j = 0; j < num_joints_; ++j) qd[j] = std::isfinite(x_[6 + j]) ? x_[6 + j] : 0.0;
+}
+
 WbikResult Wbik::solve(const WbikTargets& targets, BasePose& base, Eigen::VectorXd& q) {
   const int cols = 6 + num_joints_;
   WbikResult result;

@@ -61,6 +61,13 @@ class Wbik {
   // joint limits, and changes by at most velocity_limit * dt_s per call.
   WbikResult solve(const WbikTargets& targets, BasePose& base, Eigen::VectorXd& q);
 
+  // Joint velocities (rad/s) that best realise a base twist and foot velocities at (base, q):
+  // the same weighted tasks as solve(), bounded by the velocity limits.
+  void solve_velocity(const BasePose& base, const Eigen::VectorXd& q,
+                      const Eigen::Vector3d& base_vel_world, const Eigen::Vector3d& base_angvel_world,
+                      const std::array<Eigen::Vector3d, kMaxWbikLegs>& foot_vel_world,
+                      Eigen::VectorXd& qd);
+
   // Foot centres in world for a base pose and joint positions.
   void foot_positions_world(const BasePose& base, const Eigen::VectorXd& q,
                             std::array<Eigen::Vector3d, kMaxWbikLegs>& out);

@@ -1,0 +1,436 @@
+#include "controller/controller.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "core/srbd/descriptor.h"
+
+namespace evoloco {
+
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+
+// Quintic smooth step on [0, 1] and its derivatives (per unit of s).
+struct Blend {
+  double s, ds, dds;
+};
+Blend smooth(double x) {
+  x = std::clamp(x, 0.0, 1.0);
+  return {x * x * x * (10 - 15 * x + 6 * x * x), 30 * x * x * (1 - x) * (1 - x),
+          60 * x * (1 - x) * (1 - 2 * x)};
+}
+
+double yaw_of(const Eigen::Matrix3d& R) { return std::atan2(R(1, 0), R(0, 0)); }
+Eigen::Matrix3d rz(double yaw) { return Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).matrix(); }
+}  // namespace
+
+BasePose base_pose_of(const robot_state_t& s) {
+  BasePose b;
+  b.pos_world = Eigen::Vector3d(s.base_pos_world[0], s.base_pos_world[1], s.base_pos_world[2]);
+  b.rot_world = Eigen::Quaterniond(s.base_quat_world[0], s.base_quat_world[1],
+                                   s.base_quat_world[2], s.base_quat_world[3])
+                    .normalized()
+                    .toRotationMatrix();
+  return b;
+}
+
+Controller::Controller(const RobotModel& robot, const ControllerParams& params)
+    : robot_(robot),
+      params_(params),
+      n_(robot.num_joints()),
+      legs_(robot.num_legs()),
+      wbik_(robot, [&] {
+        WbikOptions o = params.wbik;
+        o.dt_s = params.dt_s;
+        return o;
+      }()),
+      impedance_(robot, ImpedanceGains{params.kp, params.kd, params.gravity_compensation,
+                                       params.torque_limit_scale}),
+      srbd_(robot.srbd_parameters()) {
+  command_.num_joints = n_;
+  for (auto* v : {&command_.tau_ff, &command_.q_des, &command_.qd_des, &command_.kp, &command_.kd})
+    v->assign(n_, 0.0);
+  command_.mode = joint_command_t::MODE_DAMPING;
+  command_.state_seq = -1;
+  reference_msg_.num_feet = legs_;
+  reference_msg_.foot_pos_world.assign(legs_, {0, 0, 0});
+  reference_msg_.foot_vel_world.assign(legs_, {0, 0, 0});
+  reference_msg_.foot_force_world.assign(legs_, {0, 0, 0});
+  reference_msg_.foot_stance.assign(legs_, true);
+  reference_msg_.foot_phase.assign(legs_, 0);
+  reference_msg_.cell = -1;
+  reference_msg_.base_quat_world[0] = 1;
+  status_.mode = controller_status_t::MODE_IDLE;
+  status_.active_cell = -1;
+  for (auto* v : {&q_start_, &q_stand_, &q_d_, &qd_d_, &qd_prev_, &qdd_d_, &q_meas_, &qd_meas_,
+                  &tau_ff_, &zero_})
+    v->setZero(n_);
+  q_stand_ = robot.nominal_q();
+}
+
+Controller::~Controller() = default;
+
+void Controller::set_archive(const archive_t& archive) {
+  if (archive.num_outputs != 3 * legs_ || archive.num_inputs != 10 + 4 * legs_) {
+    throw std::invalid_argument("archive " + archive.archive_id + " is for a network of " +
+                                std::to_string(archive.num_inputs) + " inputs and " +
+                                std::to_string(archive.num_outputs) + " outputs; this robot has " +
+                                std::to_string(legs_) + " feet");
+  }
+  Config cfg("evoloco-controller", "archive configuration");
+  add_srbd_options(cfg.options());
+  cfg.parse_ini_text(archive.config_text, "archive " + archive.archive_id,
+                     {"--robot.description", params_.robot_file});
+  const SrbdSetup setup = srbd_setup(cfg);
+  if (setup.num_hidden != archive.num_hidden) {
+    throw std::invalid_argument("archive " + archive.archive_id + ": hidden layer " +
+                                std::to_string(archive.num_hidden) + " but its configuration says " +
+                                std::to_string(setup.num_hidden));
+  }
+  if (status_.mode == controller_status_t::MODE_WALK ||
+      status_.mode == controller_status_t::MODE_STOP) {
+    // Keep the running reference alive: it refers to the old world. Swap at the next walk.
+    throw std::runtime_error("a new archive cannot replace the one in use while walking");
+  }
+  reference_.reset();
+  world_ = std::make_unique<SrbdWorld>(setup);
+  archive_ = std::make_unique<archive_t>(archive);
+  reference_ = std::make_unique<SrbdReference>(world_->runner(), srbd_.com_body,
+                                               params_.swing_clearance_m);
+  status_.archive_id = archive.archive_id;
+}
+
+int Controller::cell_for_heading(double heading_rad) const {
+  if (!archive_) return -1;
+  int best = -1;
+  double best_d = 1e9;
+  for (int c = 0; c < archive_->num_cells; ++c) {
+    if (!archive_->cells[c].filled) continue;
+    const double d = std::abs(wrap_angle(cell_center_heading(c, archive_->num_cells) - heading_rad));
+    if (d < best_d) best_d = d, best = c;
+  }
+  return best;
+}
+
+bool Controller::request(const policy_select_t& r) {
+  switch (r.command) {
+    case policy_select_t::COMMAND_DAMP:
+      enter(controller_status_t::MODE_DAMP);
+      return true;
+    case policy_select_t::COMMAND_STAND:
+      if (status_.mode == controller_status_t::MODE_IDLE ||
+          status_.mode == controller_status_t::MODE_DAMP) {
+        status_.faults = 0;
+        status_.fault_text.clear();
+        enter(controller_status_t::MODE_STAND_UP);
+      } else if (status_.mode == controller_status_t::MODE_WALK) {
+        enter(controller_status_t::MODE_STOP);
+      }
+      return true;
+    case policy_select_t::COMMAND_STOP:
+      pending_walk_.reset();
+      if (status_.mode == controller_status_t::MODE_WALK) enter(controller_status_t::MODE_STOP);
+      return true;
+    case policy_select_t::COMMAND_WALK: {
+      if (!archive_) {
+        status_.fault_text = "walk refused: no archive loaded";
+        return false;
+      }
+      const int cell = r.by_heading ? cell_for_heading(r.heading_rad) : r.cell;
+      if (cell < 0 || cell >= archive_->num_cells || !archive_->cells[cell].filled) {
+        status_.fault_text = "walk refused: cell " + std::to_string(cell) + " is not filled";
+        return false;
+      }
+      if (status_.mode == controller_status_t::MODE_WALK) {
+        if (cell == status_.active_cell) return true;
+        pending_walk_ = cell;  // finish this walk first
+        enter(controller_status_t::MODE_STOP);
+        return true;
+      }
+      if (status_.mode == controller_status_t::MODE_IDLE ||
+          status_.mode == controller_status_t::MODE_DAMP) {
+        status_.fault_text = "walk refused: stand first";
+        return false;
+      }
+      pending_walk_ = cell;  // taken at the next tick in STAND (after STAND_UP / STOP)
+      return true;
+    }
+    default:
+      status_.fault_text = "unknown command " + std::to_string(r.command);
+      return false;
+  }
+}
+
+void Controller::enter(int8_t mode) {
+  status_.mode = mode;
+  mode_time_s_ = 0;
+  if (mode != controller_status_t::MODE_WALK && mode != controller_status_t::MODE_STOP) {
+    status_.active_cell = -1;
+  }
+}
+
+void Controller::fault(int32_t bit, const std::string& text) {
+  status_.faults |= bit;
+  status_.fault_text = text;
+  pending_walk_.reset();
+  enter(controller_status_t::MODE_DAMP);
+}
+
+bool Controller::check_safety(const robot_state_t& s) {
+  const int8_t m = status_.mode;
+  if (m == controller_status_t::MODE_IDLE || m == controller_status_t::MODE_DAMP) return true;
+  const BasePose b = base_pose_of(s);
+  const double tilt = std::acos(std::clamp(b.rot_world(2, 2), -1.0, 1.0));
+  if (tilt > params_.max_tilt_rad) {
+    fault(controller_status_t::FAULT_TILT, "trunk tilt " + std::to_string(tilt) + " rad > " +
+                                               std::to_string(params_.max_tilt_rad));
+    return false;
+  }
+  // During stand-up the trunk starts low: check the height only once standing.
+  if (m != controller_status_t::MODE_STAND_UP && b.pos_world.z() < params_.min_base_height_m) {
+    fault(controller_status_t::FAULT_LOW_BASE,
+          "trunk height " + std::to_string(b.pos_world.z()) + " m < " +
+              std::to_string(params_.min_base_height_m));
+    return false;
+  }
+  if (s.flags & robot_state_t::FLAG_FALLEN) {
+    fault(controller_status_t::FAULT_ROBOT, "the robot reports a fall");
+    return false;
+  }
+  return true;
+}
+
+void Controller::fill_damping(const robot_state_t& s) {
+  command_.mode = joint_command_t::MODE_DAMPING;
+  for (int j = 0; j < n_; ++j) {
+    command_.tau_ff[j] = 0;
+    command_.q_des[j] = s.q[j];
+    command_.qd_des[j] = 0;
+    command_.kp[j] = 0;
+    command_.kd[j] = params_.damping_kd;
+  }
+}
+
+void Controller::fill_impedance(const robot_state_t& s, const Eigen::VectorXd& q_d,
+                                const Eigen::VectorXd& qd_d, const Eigen::VectorXd& qdd_d) {
+  (void)s;
+  impedance_.feedforward(q_meas_, qdd_d, tau_ff_);
+  command_.mode = joint_command_t::MODE_IMPEDANCE;
+  for (int j = 0; j < n_; ++j) {
+    command_.tau_ff[j] = impedance_.clamp(j, tau_ff_[j]);
+    command_.q_des[j] = q_d[j];
+    command_.qd_des[j] = qd_d[j];
+    command_.kp[j] = params_.kp[j];
+    command_.kd[j] = params_.kd[j];
+  }
+}
+
+const joint_command_t& Controller::tick_stale(const std::string& why) {
+  if (status_.mode != controller_status_t::MODE_IDLE &&
+      status_.mode != controller_status_t::MODE_DAMP) {
+    fault(controller_status_t::FAULT_STALE_STATE, why);
+  } else if (status_.mode == controller_status_t::MODE_DAMP) {
+    status_.faults |= controller_status_t::FAULT_STALE_STATE;
+    status_.fault_text = why;
+  }
+  command_.mode = joint_command_t::MODE_DAMPING;
+  for (int j = 0; j < n_; ++j) {
+    command_.tau_ff[j] = command_.kp[j] = command_.qd_des[j] = 0;
+    command_.kd[j] = params_.damping_kd;
+  }
+  ++command_seq_;
+  return command_;
+}
+
+const joint_command_t& Controller::tick(const robot_state_t& s) {
+  command_.utime = s.utime;
+  command_.seq = command_seq_++;
+  command_.state_seq = s.seq;
+  if (s.num_joints != n_ || static_cast<int>(s.q.size()) != n_ ||
+      static_cast<int>(s.qd.size()) != n_) {
+    fault(controller_status_t::FAULT_ROBOT, "robot state has " + std::to_string(s.num_joints) +
+                                                " joints, expected " + std::to_string(n_));
+    fill_damping(s);
+    return command_;
+  }
+  for (int j = 0; j < n_; ++j) {
+    q_meas_[j] = s.q[j];
+    qd_meas_[j] = s.qd[j];
+  }
+  const double dt = params_.dt_s;
+  mode_time_s_ += dt;
+  if (!check_safety(s)) {
+    fill_damping(s);
+    return command_;
+  }
+  qdd_d_.setZero();
+  switch (status_.mode) {
+    case controller_status_t::MODE_IDLE:
+    case controller_status_t::MODE_DAMP:
+      fill_damping(s);
+      break;
+    case controller_status_t::MODE_STAND_UP: {
+      if (mode_time_s_ <= dt * 1.5) q_start_ = q_meas_;
+      const Blend b = smooth(mode_time_s_ / params_.stand_up_s);
+      q_d_ = q_start_ + b.s * (q_stand_ - q_start_);
+      qd_d_ = (b.ds / params_.stand_up_s) * (q_stand_ - q_start_);
+      qdd_d_ = (b.dds / (params_.stand_up_s * params_.stand_up_s)) * (q_stand_ - q_start_);
+      fill_impedance(s, q_d_, qd_d_, params_.feedforward_acceleration ? qdd_d_ : zero_);
+      if (mode_time_s_ >= params_.stand_up_s) enter(controller_status_t::MODE_STAND);
+      break;
+    }
+    case controller_status_t::MODE_STAND:
+      q_d_ = q_stand_;
+      qd_d_.setZero();
+      fill_impedance(s, q_d_, qd_d_, zero_);
+      if (pending_walk_ && mode_time_s_ > 0.2) {
+        const int cell = *pending_walk_;
+        pending_walk_.reset();
+        start_walk(s, cell);
+      }
+      break;
+    case controller_status_t::MODE_WALK:
+      walk_tick(s);
+      break;
+    case controller_status_t::MODE_STOP:
+      stop_tick(s);
+      break;
+  }
+  return command_;
+}
+
+void Controller::start_walk(const robot_state_t& s, int cell) {
+  const BasePose measured = base_pose_of(s);
+  const archive_cell_t& c = archive_->cells[cell];
+  reference_->start(c.params, measured.pos_world.x(), measured.pos_world.y(),
+                    yaw_of(measured.rot_world), params_.closed_loop);
+  ik_base_.pos_world = reference_->sample().base_pos_world;
+  ik_base_.rot_world = reference_->sample().base_rot_world;
+  q_d_ = q_stand_;
+  qd_prev_.setZero();
+  enter(controller_status_t::MODE_WALK);
+  status_.active_cell = cell;
+  reference_msg_.cell = cell;
+}
+
+void Controller::track(const robot_state_t& s, const WbikTargets& targets,
+                       const Eigen::Vector3d& base_vel_world,
+                       const Eigen::Vector3d& base_angvel_world,
+                       const std::array<Eigen::Vector3d, kMaxWbikLegs>& foot_vel_world) {
+  const WbikResult r = wbik_.solve(targets, ik_base_, q_d_);
+  status_.wbik_residual = r.residual;
+  status_.wbik_iterations = r.iterations;
+  // Desired joint velocities: the velocity IK of the reference's base twist and foot velocities.
+  wbik_.solve_velocity(ik_base_, q_d_, base_vel_world, base_angvel_world, foot_vel_world, qd_d_);
+  qdd_d_ = (qd_d_ - qd_prev_) / params_.dt_s;
+  qd_prev_ = qd_d_;
+  if (!params_.feedforward_acceleration) qdd_d_.setZero();
+  fill_impedance(s, q_d_, qd_d_, qdd_d_);
+}
+
+void Controller::walk_tick(const robot_state_t& s) {
+  MeasuredBase measured;
+  const BasePose b = base_pose_of(s);
+  measured.pos_world = b.pos_world;
+  measured.rot_world = b.rot_world;
+  measured.linvel_world =
+      Eigen::Vector3d(s.base_linvel_world[0], s.base_linvel_world[1], s.base_linvel_world[2]);
+  measured.angvel_body =
+      Eigen::Vector3d(s.base_angvel_body[0], s.base_angvel_body[1], s.base_angvel_body[2]);
+  const ReferenceSample& ref = reference_->advance(params_.dt_s, &measured);
+  if (!reference_->valid()) {
+    status_.fault_text = "the SRBD reference diverged: stopping";
+    enter(controller_status_t::MODE_STOP);
+    stop_tick(s);
+    return;
+  }
+  WbikTargets t;
+  t.base.pos_world = ref.base_pos_world;
+  t.base.rot_world = ref.base_rot_world;
+  std::array<Eigen::Vector3d, kMaxWbikLegs> foot_vel{};
+  for (int i = 0; i < legs_; ++i) {
+    t.foot_pos_world[i] = ref.foot_pos_world[i] + Eigen::Vector3d(0, 0, robot_.legs()[i].foot_radius);
+    foot_vel[i] = ref.foot_vel_world[i];
+  }
+  track(s, t, ref.base_linvel_world, ref.base_angvel_world, foot_vel);
+  fill_reference_message(ref, s.utime);
+  stop_from_ = ref;
+}
+
+void Controller::stop_tick(const robot_state_t& s) {
+  const double dt = params_.dt_s;
+  if (mode_time_s_ <= dt * 1.5) {
+    // Goal: level trunk over the centre of the final footholds, at the nominal height.
+    Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+    for (int i = 0; i < legs_; ++i) {
+      const bool swinging = reference_ && reference_->running() && !stop_from_.stance[i];
+      centre += swinging ? reference_->touchdown_world(i) : stop_from_.foot_pos_world[i];
+    }
+    centre /= legs_;
+    Eigen::Vector3d nominal_centre = Eigen::Vector3d::Zero();
+    for (const auto& f : srbd_.feet_body) nominal_centre += f;
+    nominal_centre /= legs_;
+    const double yaw = yaw_of(stop_from_.base_rot_world);
+    stop_base_goal_.rot_world = rz(yaw);
+    stop_base_goal_.pos_world = centre - stop_base_goal_.rot_world * nominal_centre;
+  }
+  double longest_swing = 0;
+  for (int i = 0; i < legs_; ++i) {
+    if (!stop_from_.stance[i] && reference_) {
+      longest_swing = std::max(longest_swing, reference_->swing_remaining_s(i));
+    }
+  }
+  const double duration = std::max(params_.stop_settle_s, longest_swing + 0.05);
+  const Blend b = smooth(mode_time_s_ / duration);
+  WbikTargets t;
+  t.base.pos_world = stop_from_.base_pos_world + b.s * (stop_base_goal_.pos_world - stop_from_.base_pos_world);
+  t.base.rot_world = stop_from_.base_rot_world *
+                     rotation_exp(b.s * rotation_log(stop_from_.base_rot_world.transpose() *
+                                                     stop_base_goal_.rot_world));
+  std::array<Eigen::Vector3d, kMaxWbikLegs> foot_vel{};
+  for (int i = 0; i < legs_; ++i) {
+    Eigen::Vector3d p = stop_from_.foot_pos_world[i];
+    if (!stop_from_.stance[i] && reference_) {
+      // Straight down to the planned foothold, finishing with the rest of its swing time.
+      const double remaining = std::max(reference_->swing_remaining_s(i), 0.1);
+      const Blend f = smooth(mode_time_s_ / remaining);
+      p += f.s * (reference_->touchdown_world(i) - p);
+    }
+    t.foot_pos_world[i] = p + Eigen::Vector3d(0, 0, robot_.legs()[i].foot_radius);
+  }
+  track(s, t, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), foot_vel);
+  if (mode_time_s_ >= duration) {
+    q_stand_ = q_d_;  // hold this stance
+    enter(controller_status_t::MODE_STAND);
+    reference_msg_.cell = -1;
+  }
+}
+
+void Controller::fill_reference_message(const ReferenceSample& r, int64_t utime) {
+  reference_msg_.utime = utime;
+  ++reference_msg_.seq;
+  reference_msg_.t_s = r.t_s;
+  const Eigen::Quaterniond q(r.base_rot_world);
+  reference_msg_.base_quat_world[0] = q.w();
+  reference_msg_.base_quat_world[1] = q.x();
+  reference_msg_.base_quat_world[2] = q.y();
+  reference_msg_.base_quat_world[3] = q.z();
+  const Eigen::Vector3d w_body = r.base_rot_world.transpose() * r.base_angvel_world;
+  for (int k = 0; k < 3; ++k) {
+    reference_msg_.base_pos_world[k] = r.base_pos_world[k];
+    reference_msg_.base_linvel_world[k] = r.base_linvel_world[k];
+    reference_msg_.base_angvel_body[k] = w_body[k];
+  }
+  for (int i = 0; i < legs_; ++i) {
+    for (int k = 0; k < 3; ++k) {
+      reference_msg_.foot_pos_world[i][k] = r.foot_pos_world[i][k];
+      reference_msg_.foot_vel_world[i][k] = r.foot_vel_world[i][k];
+      reference_msg_.foot_force_world[i][k] = r.foot_force_world[i][k];
+    }
+    reference_msg_.foot_stance[i] = r.stance[i];
+    reference_msg_.foot_phase[i] = r.phase[i];
+  }
+}
+
+}  // namespace evoloco

@@ -1,0 +1,122 @@
+#pragma once
+// The controller without I/O: one tick takes the newest robot state and returns the joint
+// command. The process (controller/main.cpp) and the in-process batch tracker (evoloco-track)
+// both drive this class, so what runs over LCM is what the tracking figures measure.
+//
+// Modes: IDLE (damping, waiting) -> STAND_UP (joint-space move to the nominal stance) -> STAND
+// (hold) -> WALK (track the selected policy's SRBD reference with WBIK + impedance) -> STOP
+// (swing feet finish their step, the base settles over the feet) -> STAND. Faults (stale state,
+// tilt, base too low, robot fault) -> DAMP, latched until the next stand request.
+#include <evoloco/archive_t.hpp>
+#include <evoloco/controller_status_t.hpp>
+#include <evoloco/joint_command_t.hpp>
+#include <evoloco/policy_select_t.hpp>
+#include <evoloco/robot_state_t.hpp>
+#include <evoloco/srbd_reference_t.hpp>
+
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "controller/impedance.h"
+#include "controller/srbd_reference.h"
+#include "controller/wbik.h"
+#include "core/srbd/srbd_config.h"
+
+namespace evoloco {
+
+struct ControllerParams {
+  std::string robot_file;            // robot description INI (the robot being controlled)
+  double dt_s = 0.001;               // control period
+  Eigen::VectorXd kp, kd;            // impedance gains per joint
+  bool gravity_compensation = false;
+  bool feedforward_acceleration = true;  // M(q) qdd_d in tau_ff
+  double torque_limit_scale = 1.0;
+  double stand_up_s = 1.5;           // duration of the stand-up move
+  double stop_settle_s = 0.5;        // base settling time when stopping
+  double swing_clearance_m = 0.15;
+  bool closed_loop = false;          // re-synchronise the SRBD with the measured base
+  double max_tilt_rad = 0.8;         // fault beyond this trunk tilt
+  double min_base_height_m = 0.2;    // fault below this trunk height
+  double damping_kd = 2.0;           // N m s/rad, own damping command (when not relying on the robot)
+  WbikOptions wbik;
+};
+
+class Controller {
+ public:
+  Controller(const RobotModel& robot, const ControllerParams& params);
+  ~Controller();
+
+  // Loads an archive (checked by the caller with decode_archive); builds the SRBD world from the
+  // archive's recorded configuration with this controller's robot. Throws on a mismatch (joint
+  // count, foot count, unparsable configuration). While walking, the new archive takes effect
+  // at the next walk.
+  void set_archive(const archive_t& archive);
+  bool has_archive() const { return archive_ != nullptr; }
+  const archive_t* archive() const { return archive_.get(); }
+
+  // A user request; returns false (and sets status fault_text) when it cannot be obeyed, e.g.
+  // a walk without an archive or to an empty cell.
+  bool request(const policy_select_t& request);
+
+  // One control tick at controller time now_s with the newest state.
+  const joint_command_t& tick(const robot_state_t& state);
+  // The loop saw no fresh state for too long: damping and a latched fault.
+  const joint_command_t& tick_stale(const std::string& why);
+
+  int8_t mode() const { return status_.mode; }
+  int active_cell() const { return status_.active_cell; }
+  const joint_command_t& command() const { return command_; }
+  const srbd_reference_t& reference_message() const { return reference_msg_; }
+  // Status fields this class owns (mode, cell, archive id, WBIK, faults); timing is the loop's.
+  controller_status_t& status() { return status_; }
+  const SrbdReference* reference() const { return reference_.get(); }
+  // Nearest filled cell to a heading, -1 without an archive or cells.
+  int cell_for_heading(double heading_rad) const;
+
+ private:
+  void enter(int8_t mode);
+  void fault(int32_t bit, const std::string& text);
+  void fill_damping(const robot_state_t& state);
+  void fill_impedance(const robot_state_t& state, const Eigen::VectorXd& q_d,
+                      const Eigen::VectorXd& qd_d, const Eigen::VectorXd& qdd_d);
+  void start_walk(const robot_state_t& state, int cell);
+  void walk_tick(const robot_state_t& state);
+  void stop_tick(const robot_state_t& state);
+  void track(const robot_state_t& state, const WbikTargets& targets,
+             const Eigen::Vector3d& base_vel_world, const Eigen::Vector3d& base_angvel_world,
+             const std::array<Eigen::Vector3d, kMaxWbikLegs>& foot_vel_world);
+  void fill_reference_message(const ReferenceSample& s, int64_t utime);
+  bool check_safety(const robot_state_t& state);
+
+  const RobotModel& robot_;
+  ControllerParams params_;
+  const int n_;
+  const int legs_;
+  Wbik wbik_;
+  Impedance impedance_;
+  SrbdParameters srbd_;
+  std::unique_ptr<archive_t> archive_;
+  std::unique_ptr<SrbdWorld> world_;
+  std::unique_ptr<SrbdReference> reference_;
+
+  joint_command_t command_;
+  srbd_reference_t reference_msg_;
+  controller_status_t status_;
+  int64_t command_seq_ = 0;
+  double mode_time_s_ = 0;           // time in the current mode
+  std::optional<int> pending_walk_;  // walk requested while stopping/standing up
+
+  // Joint-space targets and the WBIK warm start.
+  Eigen::VectorXd q_start_, q_stand_, q_d_, qd_d_, qd_prev_, qdd_d_, q_meas_, qd_meas_, tau_ff_,
+      zero_;
+  BasePose ik_base_;
+  // Stop: frozen base and feet, swing feet finish their splines.
+  ReferenceSample stop_from_;
+  BasePose stop_base_goal_;
+};
+
+// Reads a robot_state_t's trunk pose.
+BasePose base_pose_of(const robot_state_t& state);
+
+}  // namespace evoloco

@@ -1,0 +1,82 @@
+#include "controller/controller_options.h"
+
+namespace evoloco {
+
+void add_controller_options(po::options_description& o) {
+  o.add_options()
+      ("control.rate", po::value<double>()->default_value(1000), "Hz, control loop rate")
+      ("control.stand_up_s", po::value<double>()->default_value(1.5), "s, stand-up move")
+      ("control.stop_settle_s", po::value<double>()->default_value(0.5), "s, base settling on stop")
+      ("impedance.kp", po::value<std::string>()->default_value("150"),
+       "N m/rad: one value, one per joint of a leg (HAA HFE KFE), or one per joint")
+      ("impedance.kd", po::value<std::string>()->default_value("4"), "N m s/rad, as kp")
+      ("impedance.gravity_compensation", po::value<bool>()->default_value(false),
+       "add the legs' gravity torques to tau_ff")
+      ("impedance.feedforward_acceleration", po::value<bool>()->default_value(true),
+       "add M(q) qdd_d to tau_ff")
+      ("impedance.torque_limit_scale", po::value<double>()->default_value(1.0),
+       "fraction of the URDF effort limits used to clamp torques")
+      ("impedance.damping_kd", po::value<double>()->default_value(2.0),
+       "N m s/rad, the controller's own damping command")
+      ("wbik.weight_base_position", po::value<double>()->default_value(10.0), "task weight")
+      ("wbik.weight_base_orientation", po::value<double>()->default_value(10.0), "task weight")
+      ("wbik.weight_foot", po::value<double>()->default_value(1.0), "task weight")
+      ("wbik.max_iterations", po::value<int>()->default_value(5), "QPs per tick")
+      ("wbik.tolerance", po::value<double>()->default_value(1e-4), "m, stop below this error")
+      ("wbik.damping", po::value<double>()->default_value(1e-6), "Tikhonov damping")
+      ("wbik.velocity_limit_scale", po::value<double>()->default_value(1.0),
+       "fraction of the URDF velocity limits the IK may use")
+      ("reference.swing_clearance", po::value<double>()->default_value(0.15), "m, swing apex")
+      ("reference.closed_loop", po::value<bool>()->default_value(false),
+       "re-synchronise the SRBD state with the measured base every SRBD step")
+      ("faults.max_tilt", po::value<double>()->default_value(0.8), "rad, trunk tilt -> damping")
+      ("faults.min_height", po::value<double>()->default_value(0.2), "m, trunk height -> damping");
+}
+
+namespace {
+Eigen::VectorXd per_joint(const Config& c, const std::string& key, const RobotModel& robot) {
+  const std::vector<double> v = c.get_numbers(key);
+  const int n = robot.num_joints(), per_leg = n / std::max(robot.num_legs(), 1);
+  Eigen::VectorXd out(n);
+  if (v.size() == 1) {
+    out.setConstant(v[0]);
+  } else if (static_cast<int>(v.size()) == per_leg) {
+    for (int j = 0; j < n; ++j) out[j] = v[j % per_leg];
+  } else if (static_cast<int>(v.size()) == n) {
+    for (int j = 0; j < n; ++j) out[j] = v[j];
+  } else {
+    c.fail(key, "must hold 1, " + std::to_string(per_leg) + " or " + std::to_string(n) + " values");
+  }
+  if ((out.array() < 0).any()) c.fail(key, "must not be negative");
+  return out;
+}
+}  // namespace
+
+ControllerParams controller_params(const Config& c, const RobotModel& robot,
+                                   const std::string& robot_file) {
+  ControllerParams p;
+  p.robot_file = robot_file;
+  p.dt_s = 1.0 / c.get_in_range<double>("control.rate", 10.0, 20000.0);
+  p.stand_up_s = c.get_in_range<double>("control.stand_up_s", 0.01, 60.0);
+  p.stop_settle_s = c.get_in_range<double>("control.stop_settle_s", 0.01, 60.0);
+  p.kp = per_joint(c, "impedance.kp", robot);
+  p.kd = per_joint(c, "impedance.kd", robot);
+  p.gravity_compensation = c.get<bool>("impedance.gravity_compensation");
+  p.feedforward_acceleration = c.get<bool>("impedance.feedforward_acceleration");
+  p.torque_limit_scale = c.get_in_range<double>("impedance.torque_limit_scale", 0.01, 10.0);
+  p.damping_kd = c.get_in_range<double>("impedance.damping_kd", 0.0, 1000.0);
+  p.wbik.weight_base_position = c.get_in_range<double>("wbik.weight_base_position", 0.0, 1e6);
+  p.wbik.weight_base_orientation = c.get_in_range<double>("wbik.weight_base_orientation", 0.0, 1e6);
+  p.wbik.weight_foot = c.get_in_range<double>("wbik.weight_foot", 1e-6, 1e6);
+  p.wbik.max_iterations = c.get_in_range<int>("wbik.max_iterations", 1, 1000);
+  p.wbik.tolerance_m = c.get_in_range<double>("wbik.tolerance", 1e-9, 1.0);
+  p.wbik.damping = c.get_in_range<double>("wbik.damping", 0.0, 1.0);
+  p.wbik.velocity_limit_scale = c.get_in_range<double>("wbik.velocity_limit_scale", 0.01, 10.0);
+  p.swing_clearance_m = c.get_in_range<double>("reference.swing_clearance", 0.0, 1.0);
+  p.closed_loop = c.get<bool>("reference.closed_loop");
+  p.max_tilt_rad = c.get_in_range<double>("faults.max_tilt", 0.01, 3.2);
+  p.min_base_height_m = c.get_in_range<double>("faults.min_height", -10.0, 10.0);
+  return p;
+}
+
+}  // namespace evoloco

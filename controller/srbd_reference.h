@@ -1,0 +1,94 @@
+#pragma once
+// The reference the controller tracks: the selected policy run in the same SRBD model as the
+// evolver (core/srbd), one SRBD step (dt, e.g. 10 ms) ahead of the control clock, interpolated
+// to the control rate: the base pose linearly (position) and by the SO(3) geodesic
+// (orientation); stance feet stay on their footholds; swing feet follow a SwingSpline from
+// lift-off to the foothold planned at lift-off.
+//
+// The SRBD body is the whole-body COM; the reference reports the trunk frame (what the WBIK and
+// the robot use): trunk = COM - R com_body. Everything is expressed in the robot's world via an
+// anchor (x, y, yaw) fixed when the walk starts, so a walk can start wherever the robot stands.
+//
+// Closed loop (beyond the paper): before each SRBD step the body state is replaced by the
+// measured one, so the policy reacts to what the robot really does.
+#include <algorithm>
+#include <span>
+#include <vector>
+
+#include "controller/swing_spline.h"
+#include "core/srbd/policy_runner.h"
+
+namespace evoloco {
+
+struct ReferenceSample {
+  double t_s = 0;
+  Eigen::Vector3d base_pos_world = Eigen::Vector3d::Zero();  // trunk origin
+  Eigen::Matrix3d base_rot_world = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d base_linvel_world = Eigen::Vector3d::Zero();  // trunk origin velocity
+  Eigen::Vector3d base_angvel_world = Eigen::Vector3d::Zero();
+  int num_feet = 0;
+  std::array<Eigen::Vector3d, kMaxFeet> foot_pos_world{};  // contact points (sphere bottoms)
+  std::array<Eigen::Vector3d, kMaxFeet> foot_vel_world{};
+  std::array<Eigen::Vector3d, kMaxFeet> foot_force_world{};
+  std::array<bool, kMaxFeet> stance{};
+  std::array<int, kMaxFeet> phase{};
+  Eigen::Vector3d com_pos_world = Eigen::Vector3d::Zero();
+};
+
+// Measured base for closed-loop re-synchronisation (trunk frame, as in robot_state_t).
+struct MeasuredBase {
+  Eigen::Vector3d pos_world;
+  Eigen::Matrix3d rot_world;
+  Eigen::Vector3d linvel_world;
+  Eigen::Vector3d angvel_body;
+};
+
+class SrbdReference {
+ public:
+  // com_body: whole-body COM relative to the trunk origin (RobotModel::srbd_parameters()).
+  SrbdReference(const PolicyRunner& runner, const Eigen::Vector3d& com_body, double clearance_m);
+
+  // Starts the policy: SRBD initial state placed at anchor (x, y, yaw) in the robot's world.
+  void start(std::span<const float> params, double anchor_x, double anchor_y, double anchor_yaw,
+             bool closed_loop);
+  bool running() const { return running_; }
+  double time_s() const { return t_s_; }
+  // Advances the control clock by dt_s (steps the SRBD when needed) and samples it.
+  // `measured` is used in closed loop, may be null otherwise.
+  const ReferenceSample& advance(double dt_s, const MeasuredBase* measured);
+  const ReferenceSample& sample() const { return sample_; }
+  // The SRBD state one step ahead (final position etc.), in the SRBD's own frame.
+  const SrbdState& srbd_state() const { return next_; }
+  // SRBD frame -> robot world.
+  Eigen::Vector3d to_world(const Eigen::Vector3d& p_srbd) const;
+  Eigen::Matrix3d to_world(const Eigen::Matrix3d& R_srbd) const;
+  bool valid() const { return valid_; }
+  // For a foot in swing now: its touch-down point (world contact point) and the swing time left.
+  Eigen::Vector3d touchdown_world(int foot) const { return to_world(swing_[foot].touchdown_world()); }
+  double swing_remaining_s(int foot) const {
+    return std::max(0.0, liftoff_t_[foot] + swing_[foot].duration_s() - t_s_);
+  }  // false once the SRBD state went non-finite
+
+ private:
+  void srbd_step(const MeasuredBase* measured);
+  void fill_sample();
+
+  const PolicyRunner& runner_;
+  Eigen::Vector3d com_body_;
+  double clearance_m_;
+  std::vector<float> params_;
+  bool running_ = false;
+  bool closed_loop_ = false;
+  bool valid_ = true;
+  double t_s_ = 0;   // control time since start
+  int k_ = 0;        // SRBD step index of prev_
+  SrbdState prev_, next_;
+  FootForces forces_{};  // applied during prev_ -> next_
+  std::array<SwingSpline, kMaxFeet> swing_{};
+  std::array<double, kMaxFeet> liftoff_t_{};
+  Eigen::Matrix3d anchor_R_ = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d anchor_p_ = Eigen::Vector3d::Zero();
+  ReferenceSample sample_;
+};
+
+}  // namespace evoloco

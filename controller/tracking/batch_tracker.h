@@ -1,0 +1,48 @@
+#pragma once
+// Tracking of archive cells on the full-body robot, in one process: the controller library and
+// the ODE simulator library coupled tick by tick (no LCM), for every filled cell: stand up,
+// walk the cell's policy for the episode length, compare the robot with its SRBD reference.
+#include <evoloco/archive_t.hpp>
+
+#include <functional>
+#include <vector>
+
+#include "controller/controller.h"
+#include "simulator/simulator.h"
+
+namespace evoloco {
+
+struct TrackOptions {
+  double walk_s = 10.0;   // s of walking per cell (the episode length)
+  double stand_s = 0.6;   // s standing (stand-up included) before the walk
+  int physics_per_tick = 1;  // simulator steps per controller tick (dt_control / dt_physics)
+};
+
+struct CellTracking {
+  int cell = -1;
+  bool fell = false;
+  std::string fault;             // why it stopped early, "" when it walked the whole time
+  double walked_s = 0;           // s of walking before a fall/fault
+  double srbd_x = 0, srbd_y = 0;    // m, SRBD COM displacement over the walk, world
+  double robot_x = 0, robot_y = 0;  // m, robot trunk displacement over the walk, world
+  double position_error_ratio = 0;  // |robot - srbd| / |srbd|
+  double heading_error_deg = 0;     // angle between the two displacements
+  double mean_wbik_residual_m = 0;  // mean WBIK task error while walking (m)
+  double compute_p50_us = 0, compute_p99_us = 0;  // controller tick compute time
+};
+
+// Tracks one cell. `robot` and the parameters are shared; the archive is already loaded.
+CellTracking track_cell(const RobotModel& robot, const SimulatorParams& sim_params,
+                        const ControllerParams& ctrl_params, const archive_t& archive, int cell,
+                        const TrackOptions& options);
+
+struct TrackingSummary {
+  int cells = 0;
+  int tracked = 0;  // did not fall
+  double median_position_error_ratio = 0;
+  double median_heading_error_deg = 0;
+  double compute_p50_us = 0, compute_p99_us = 0;
+};
+TrackingSummary summarise(const std::vector<CellTracking>& cells);
+
+}  // namespace evoloco
