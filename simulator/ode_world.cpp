@@ -315,8 +315,7 @@ void OdeWorld::reset(const Eigen::Isometry3d& base_pose_world, const Eigen::Vect
     f.force_world.setZero();
   }
   trunk_contact_ = false;
-  time_s_ = 0;
-  steps_ = 0;
+  // The clock keeps running: time never goes backwards in the states.
 }
 
 void OdeWorld::set_joint_torques(const Eigen::VectorXd& tau) {

@@ -60,7 +60,7 @@ class OdeWorld {
   OdeWorld& operator=(const OdeWorld&) = delete;
 
   // Places the robot with its trunk frame at base_pose_world and joints at q (rad, robot order),
-  // all velocities zero; clears forces and the clock.
+  // all velocities zero; clears forces. The clock keeps running (time_s() is monotonic).
   void reset(const Eigen::Isometry3d& base_pose_world, const Eigen::VectorXd& q);
 
   // Joint torques (N m, robot order) for the following steps, and an external force (N, world)

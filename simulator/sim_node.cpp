@@ -118,7 +118,8 @@ void SimNode::drain() {
 }
 
 bool SimNode::finished() const {
-  return options_.duration_s > 0 && sim_.time_s() >= options_.duration_s - 1e-9;
+  return options_.duration_s > 0 &&
+         static_cast<double>(steps_) * sim_.world().params().dt_s >= options_.duration_s - 1e-9;
 }
 
 void SimNode::report(const char* when) const {

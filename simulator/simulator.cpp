@@ -70,6 +70,7 @@ Simulator::Simulator(RobotModel robot, const SimulatorParams& params)
   state_.foot_contact.assign(state_.num_feet, false);
   state_.foot_force_world.assign(state_.num_feet, std::vector<double>(3, 0.0));
   reset();
+  state_.seq = 0;  // the first state
 }
 
 void Simulator::reset() {
@@ -81,6 +82,7 @@ void Simulator::reset() {
 
 void Simulator::reset(const Eigen::Isometry3d& base_pose_world, const Eigen::VectorXd& q) {
   world_.reset(base_pose_world, q);
+  ++state_.seq;
   have_command_ = false;
   last_seq_ = -1;
   state_.last_command_seq = -1;

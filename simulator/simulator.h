@@ -43,7 +43,8 @@ class Simulator {
   // Nominal stance, trunk upright at the nominal base height (+ start clearance).
   void reset();
   // Trunk frame at base_pose_world, joints at q (rad); zero velocities. Clears the command (the
-  // robot is in damping until the next accepted command) and the fall flag; seq keeps counting.
+  // robot is in damping until the next accepted command) and the fall flag. The reset pose is a
+  // new state: seq + 1 (simulated time does not change).
   void reset(const Eigen::Isometry3d& base_pose_world, const Eigen::VectorXd& q);
 
   // Validates a command against the newest state; an accepted command is applied from the next
