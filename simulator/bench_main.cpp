@@ -1,7 +1,13 @@
 // evoloco-sim-bench: physics steps per second of the ODE robot standing under joint PD, with
-// dWorldStep and dWorldQuickStep, as real-time factor and 10-second episodes per second.
+// dWorldStep and dWorldQuickStep, as real-time factor and 10-second episodes per second; and,
+// in the same run, 10-second episodes per second of the SRBD model (core/srbd, the scalar
+// reference evaluator, one thread) for the paper's comparison.
 #include <chrono>
 #include <cstdio>
+#include <random>
+#include <vector>
+
+#include "core/srbd/episode.h"
 
 #include "core/config/config.h"
 #include "simulator/simulator_options.h"
@@ -39,6 +45,35 @@ Figures run(const evoloco::RobotModel& robot, const evoloco::SimulatorParams& pa
   return {steps / s, sim.state().base_pos_world[2]};
 }
 
+// SRBD episodes of random policies (weights uniform in [-0.1, 0.1], seeded), one thread.
+struct SrbdFigures {
+  double episodes_per_s = 0;
+  double steps_per_s = 0;
+  double dt_s = 0;
+};
+
+SrbdFigures run_srbd(const evoloco::RobotModel& robot, int episodes, unsigned seed) {
+  using namespace evoloco;
+  const SrbdModel model(SrbdModelParameters::from_robot(robot.srbd_parameters(), SrbdOptions{}),
+                        Gait::trot());
+  const PolicyRunner runner(model, ForceMapping{});
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> weight(-0.1f, 0.1f);
+  std::vector<std::vector<float>> params(episodes);
+  for (auto& p : params) {
+    p.resize(runner.shape().num_params());
+    for (float& w : p) w = weight(rng);
+  }
+  const EpisodeRules rules;  // 1000 steps of 0.01 s, violations penalised (no early end)
+  const FitnessWeights weights;
+  int64_t steps = 0;
+  const auto t0 = std::chrono::steady_clock::now();
+  for (const auto& p : params) steps += run_episode(runner, p, rules, weights, 180).steps;
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return {static_cast<double>(steps) / rules.steps / s, static_cast<double>(steps) / s,
+          model.parameters().options.dt_s};
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -52,7 +87,10 @@ int main(int argc, char** argv) {
                                 "s of simulated time per stepper")(
         "bench.repeats", po::value<int>()->default_value(3), "runs per stepper (best is kept)")(
         "bench.kp", po::value<double>()->default_value(200.0), "N m/rad")(
-        "bench.kd", po::value<double>()->default_value(4.0), "N m s/rad");
+        "bench.kd", po::value<double>()->default_value(4.0), "N m s/rad")(
+        "bench.srbd_episodes", po::value<int>()->default_value(2000),
+        "SRBD episodes timed for the comparison (0: skip)")(
+        "bench.seed", po::value<unsigned>()->default_value(1), "seed of the SRBD policies");
     // The process's own options may be in the shared INI file: accept and ignore them.
     cfg.options().add_options()("sim.mode", po::value<std::string>(), "")(
         "sim.publish_every", po::value<int>(), "")("sim.duration", po::value<double>(), "")(
@@ -76,6 +114,7 @@ int main(int argc, char** argv) {
                 repeats);
     std::printf("%-28s %12s %10s %14s %10s\n", "stepper", "steps/s", "RTF", "10s-episodes/s",
                 "height_m");
+    double full_body_eps = 0;  // 10-second episodes/s with the configured stepper
     for (const Stepper stepper : {Stepper::kStep, Stepper::kQuickStep}) {
       params.world.stepper = stepper;
       Figures best;
@@ -93,6 +132,21 @@ int main(int argc, char** argv) {
       std::printf("%-28s %12.0f %10.1f %14.2f %10.4f\n", name, best.steps_per_s,
                   best.steps_per_s * params.world.dt_s, best.steps_per_s / episode_steps,
                   best.final_height_m);
+      if (stepper == simulator_params(cfg).world.stepper)
+        full_body_eps = best.steps_per_s / episode_steps;
+    }
+    const int srbd_episodes = cfg.get_in_range<int>("bench.srbd_episodes", 0, 10'000'000);
+    if (srbd_episodes > 0) {
+      const SrbdFigures srbd = run_srbd(robot, srbd_episodes, cfg.get<unsigned>("bench.seed"));
+      std::printf(
+          "\n10-second episodes per second, one thread (paper: 45,504 SRBD vs 11.3 full body)\n");
+      std::printf("  full body (ODE, %s, dt %.4f s)   %10.2f episodes/s\n",
+                  to_string(simulator_params(cfg).world.stepper), params.world.dt_s, full_body_eps);
+      std::printf(
+          "  SRBD (scalar reference, dt %.2f s)  %10.0f episodes/s (%.0f steps/s, %d episodes)\n",
+          srbd.dt_s, srbd.episodes_per_s, srbd.steps_per_s, srbd_episodes);
+      std::printf("  ratio SRBD / full body                %10.0f x\n",
+                  srbd.episodes_per_s / full_body_eps);
     }
     return 0;
   });
