@@ -210,7 +210,10 @@ int SimNode::run_lockstep(const volatile std::sig_atomic_t& stop) {
     }
     if (paused_) {
       wait_start = now;  // no timeout while paused
-      if (now - sent_at >= resend_ns) sent_at = await_new_state(now);
+      if (now - sent_at >= resend_ns) {
+        publish_state();  // FLAG_PAUSED; an answer already received still counts
+        sent_at = now;
+      }
       continue;
     }
     if (answered_) {

@@ -64,6 +64,8 @@ class ControllerLoop {
   std::function<void(joint_command_t&, const robot_state_t&)> shape;
   // Called after each new state (e.g. to send SIM_CONTROL).
   std::function<void(const robot_state_t&)> on_new_state;
+  // Called for every state received, re-sent ones included.
+  std::function<void(const robot_state_t&)> on_any_state;
 
   // Serves until the process exits (or the timeout); returns its exit status.
   std::optional<int> serve(Subprocess& sim, std::chrono::milliseconds timeout) {
@@ -80,6 +82,7 @@ class ControllerLoop {
 
  private:
   void on_state(const robot_state_t& s) {
+    if (on_any_state) on_any_state(s);
     if (s.seq <= last_answered_) return;
     last_answered_ = s.seq;
     states_.push_back(s);
@@ -230,6 +233,52 @@ TEST(SimulatorProcess, SimControlResetAndPushOverLcm) {
   EXPECT_EQ(after_reset->utime, before_reset->utime);  // at the same simulated time
   EXPECT_NEAR(after_reset->base_pos_world[2], 0.6, 1e-9);
   EXPECT_NEAR(after_reset->q[1], controller.robot().nominal_q()[1], 1e-9);
+}
+
+TEST(SimulatorProcess, PauseHoldsLockstepUntilResume) {
+  ASSERT_TRUE(testing::udpm_available()) << "run inside scripts/netns-run";
+  const ScratchDir dir("sim_pause");
+  ControllerLoop controller("_pause");
+  int paused_states = 0;
+  const auto send = [&](int8_t command) {
+    sim_control_t c{};
+    c.command = command;
+    c.num_joints = 0;
+    controller.bus().publish("SIM_CONTROL", c);
+  };
+  controller.on_new_state = [&](const robot_state_t& s) {
+    if (s.seq == 50) send(sim_control_t::COMMAND_PAUSE);
+  };
+  controller.on_any_state = [&](const robot_state_t& s) {
+    if (!(s.flags & robot_state_t::FLAG_PAUSED)) return;
+    EXPECT_EQ(s.seq, 50);  // no step while paused
+    if (++paused_states == 2) send(sim_control_t::COMMAND_RESUME);
+  };
+  Subprocess sim(simulator_argv("_pause", {"--sim.mode=lockstep", "--sim.duration=0.1",
+                                           "--lockstep.resend_ms=20"}),
+                 dir.path() / "sim.log");
+  ASSERT_EQ(controller.serve(sim, 60s), 0) << read_text(dir.path() / "sim.log");
+  EXPECT_GE(paused_states, 2);
+  EXPECT_EQ(controller.states().size(), 101u);
+  EXPECT_FALSE(controller.states().back().flags & robot_state_t::FLAG_PAUSED);
+}
+
+TEST(SimulatorProcess, PublishEveryNthStep) {
+  ASSERT_TRUE(testing::udpm_available()) << "run inside scripts/netns-run";
+  const ScratchDir dir("sim_every");
+  ControllerLoop controller("_every");
+  Subprocess sim(simulator_argv("_every", {"--sim.mode=lockstep", "--sim.duration=0.5",
+                                           "--sim.publish_every=5"}),
+                 dir.path() / "sim.log");
+  ASSERT_EQ(controller.serve(sim, 60s), 0) << read_text(dir.path() / "sim.log");
+  const auto& states = controller.states();
+  ASSERT_EQ(states.size(), 101u);
+  for (size_t k = 0; k < states.size(); ++k) {
+    ASSERT_EQ(states[k].seq, static_cast<int64_t>(5 * k));
+    ASSERT_EQ(states[k].utime, static_cast<int64_t>(5000 * k));
+  }
+  EXPECT_EQ(states.back().rejected_stale, 0);
+  EXPECT_FALSE(states.back().flags & robot_state_t::FLAG_WATCHDOG);
 }
 
 TEST(SimulatorProcess, RealTimeModeReportsItsRealTimeFactorAndStopsOnSigterm) {

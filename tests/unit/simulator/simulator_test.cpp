@@ -77,6 +77,18 @@ TEST(Simulator, StandsTenSecondsAtTheNominalHeightWithoutDrift) {
   EXPECT_LT(std::abs(s.base_linvel_world[2]), 1e-3);
 }
 
+TEST(Simulator, StandsWithTheQuickStepperToo) {
+  const RobotModel robot = anymal();
+  SimulatorParams params;
+  params.world.stepper = Stepper::kQuickStep;
+  Simulator sim(robot, params);
+  Stander stander(robot);
+  stander.run(sim, 3000);
+  EXPECT_NEAR(sim.state().base_pos_world[2], robot.srbd_parameters().base_height, 0.02);
+  EXPECT_LT(std::hypot(sim.state().base_pos_world[0], sim.state().base_pos_world[1]), 0.01);
+  EXPECT_FALSE(sim.fallen());
+}
+
 TEST(Simulator, DroppedFromTenCentimetresRecovers) {
   const RobotModel robot = anymal();
   SimulatorParams params;
