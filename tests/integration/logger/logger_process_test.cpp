@@ -1,0 +1,402 @@
+// The logger and log tool processes over real udpm LCM (inside scripts/netns-run): a test
+// publisher process sends states with seq jumps, commands and one message of every type.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <lcm/lcm-cpp.hpp>
+
+#include <atomic>
+#include <fstream>
+#include <map>
+#include <regex>
+#include <sstream>
+#include <thread>
+
+#include "core/transport/lcm_bus.h"
+#include "logger/log_reader.h"
+#include "logger/log_summary.h"
+#include "logger/run_info.h"
+#include "tests/support/subprocess.h"
+#include "tests/unit/logger/csv_file.h"
+#include "tests/unit/logger/sample_messages.h"
+
+namespace evoloco {
+namespace {
+
+namespace fs = std::filesystem;
+using namespace std::chrono_literals;
+using testing::Subprocess;
+
+std::string read_text(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::vector<fs::path> logs_in(const fs::path& dir) {
+  std::vector<fs::path> out;
+  if (!fs::exists(dir)) return out;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    if (e.path().extension() == ".lcmlog") out.push_back(e.path());
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+// Runs a program to completion; returns the exit status and puts its output in *output.
+int run(std::vector<std::string> argv, const fs::path& out_file, std::string* output = nullptr) {
+  Subprocess p(std::move(argv), out_file);
+  const auto st = p.wait_for(30s);
+  if (output) *output = read_text(out_file);
+  return st ? *st : -1;
+}
+
+class LoggerProcess : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    ASSERT_TRUE(testing::udpm_available()) << "run inside scripts/netns-run";
+  }
+
+  // Starts evoloco-logger into dir and waits until it has subscribed.
+  std::unique_ptr<Subprocess> start_logger(const fs::path& dir,
+                                           std::vector<std::string> extra = {}) {
+    std::vector<std::string> argv{testing::bin_path("evoloco-logger").string(), "--out",
+                                  dir.string(), "--log.name", "run"};
+    argv.insert(argv.end(), extra.begin(), extra.end());
+    logger_out_ = scratch_.path() / ("logger-" + std::to_string(++loggers_) + ".txt");
+    auto p = std::make_unique<Subprocess>(argv, logger_out_);
+    EXPECT_TRUE(testing::eventually(
+        [&] { return read_text(logger_out_).find("recording") != std::string::npos; }, 10s))
+        << read_text(logger_out_);
+    return p;
+  }
+
+  // Runs the test publisher to its end.
+  void publish(std::vector<std::string> args) {
+    std::vector<std::string> argv{LOGGER_TEST_PUBLISHER};
+    argv.insert(argv.end(), args.begin(), args.end());
+    std::string out;
+    ASSERT_EQ(run(argv, scratch_.path() / "publisher.txt", &out), 0) << out;
+  }
+
+  // A complete recording: 300 states at 1 kHz with 5 + 2 seq numbers skipped, 300 commands,
+  // one sample of every type. Returns the log file; the logger's output is in logger_out_.
+  // It is complete when wait_channel holds wait_count messages in the file.
+  fs::path record(const fs::path& dir, std::vector<std::string> logger_args = {},
+                  const std::string& wait_channel = "SAMPLE_TEST_RUN_INFO",
+                  int64_t wait_count = 1) {
+    auto logger = start_logger(dir, logger_args);
+    publish({"--count", "300", "--rate_hz", "1000", "--skip", "100 5 200 2"});
+    // The last sample has reached the logger when its file holds it (flush every 100 ms).
+    EXPECT_TRUE(testing::eventually(
+        [&] {
+          const auto files = logs_in(dir);
+          if (files.empty()) return false;
+          const auto s = summarize_log(files.back());
+          return s.channels.channels().count(wait_channel) &&
+                 s.channels.channels().at(wait_channel).messages >= wait_count;
+        },
+        10s));
+    EXPECT_EQ(logger->stop(5s), 0) << read_text(logger_out_);
+    const auto files = logs_in(dir);
+    EXPECT_FALSE(files.empty());
+    return files.empty() ? fs::path() : files.front();
+  }
+
+  testing::ScratchDir scratch_{"logger_process"};
+  fs::path logger_out_;
+  int loggers_ = 0;
+};
+
+TEST_F(LoggerProcess, RecordsAPublisherProcessAndPrintsStatisticsOnSigterm) {
+  const fs::path log = record(scratch_.path() / "logs");
+  const std::string out = read_text(logger_out_);
+  EXPECT_NE(out.find("stopped (Terminated)"), std::string::npos) << out;
+  // channel, type, messages, rate, bytes, seq gaps, resets, dropped
+  EXPECT_TRUE(std::regex_search(
+      out, std::regex(R"(ROBOT_STATE +robot_state_t +300 +[0-9.]+ +[0-9]+ +7 +0 +0\n)")))
+      << out;
+  EXPECT_TRUE(std::regex_search(out, std::regex(R"(ROBOT_COMMAND +joint_command_t +300 )"))) << out;
+
+  const LogSummary s = summarize_log(log);
+  EXPECT_FALSE(s.error);
+  ASSERT_TRUE(s.run_info);
+  EXPECT_EQ(s.run_info->process, "evoloco-logger");
+  EXPECT_EQ(entry(*s.run_info, "robot"), "anymal");
+  EXPECT_NE(entry(*s.run_info, "command_line").find("--out"), std::string::npos);
+  EXPECT_NE(entry(*s.run_info, "config:evoloco-logger").find("flush_ms"), std::string::npos);
+  // The run info is written again, naming the archive, when the sample archive passes.
+  std::vector<run_info_t> infos;
+  LogReader r(log);
+  while (auto ev = r.next()) {
+    if (ev->channel != kRunInfoChannel) continue;
+    EXPECT_TRUE(infos.size() > 0 || ev->offset == 0);
+    infos.emplace_back();
+    infos.back().decode(ev->data.data(), 0, static_cast<int>(ev->data.size()));
+  }
+  ASSERT_EQ(infos.size(), 2u);
+  EXPECT_EQ(entry(infos[0], "archive_id"), "");
+  EXPECT_EQ(entry(infos[1], "archive_id"), testing::make_sample_messages(1).archive.archive_id);
+  const auto& st = s.channels.channels().at("ROBOT_STATE");
+  EXPECT_EQ(st.messages, 300);
+  EXPECT_EQ(st.seq_gaps, 7);
+  EXPECT_EQ(s.channels.channels().at("ROBOT_COMMAND").seq_gaps, 7);  // commands echo state seq
+
+  std::string stats;
+  EXPECT_EQ(run({testing::bin_path("evoloco-log").string(), "stats", log.string()},
+                scratch_.path() / "stats.txt", &stats),
+            0)
+      << stats;
+  EXPECT_TRUE(std::regex_search(
+      stats, std::regex(R"(ROBOT_STATE +robot_state_t +300 +[0-9.]+ +[0-9]+ +7 )")))
+      << stats;
+  EXPECT_NE(stats.find("robot anymal"), std::string::npos) << stats;
+}
+
+TEST_F(LoggerProcess, ExportDecodesEveryTypeFromARecordedRun) {
+  const fs::path log = record(scratch_.path() / "logs");
+  const fs::path csv = scratch_.path() / "csv";
+  std::string out;
+  ASSERT_EQ(run({testing::bin_path("evoloco-log").string(), "export", log.string(), "--out",
+                 csv.string()},
+                scratch_.path() / "export.txt", &out),
+            0)
+      << out;
+  const auto samples = testing::make_sample_messages(1);
+  const std::map<std::string, std::string> types = {
+      {"ROBOT_STATE", "robot_state_t"},       {"ROBOT_COMMAND", "joint_command_t"},
+      {"SRBD_REFERENCE", "srbd_reference_t"}, {"CONTROLLER_STATUS", "controller_status_t"},
+      {"EVOLOCO_ARCHIVE", "archive_t"},       {"EVOLOCO_PROGRESS", "evolver_progress_t"},
+      {"POLICY_SELECT", "policy_select_t"},   {"SIM_CONTROL", "sim_control_t"},
+      {"TEST_RUN_INFO", "run_info_t"},        {"EVOLOCO_RUN_INFO", "run_info_t"}};
+  for (const auto& [base, type] : types) {
+    const std::string channel = base == "EVOLOCO_RUN_INFO" ? base : "SAMPLE_" + base;
+    const auto file = testing::read_csv(csv / (channel + ".csv"));
+    ASSERT_FALSE(file.rows.empty()) << channel;
+    for (const auto& field :
+         testing::lcm_fields(testing::source_path("lcmtypes/" + type + ".lcm"))) {
+      if (field == "cells") continue;  // in EVOLOCO_ARCHIVE.cells.csv
+      bool found = false;
+      for (const auto& h : file.header) found = found || h == field || h.rfind(field + "[", 0) == 0;
+      EXPECT_TRUE(found) << channel << " lacks " << field;
+    }
+  }
+  const auto state = testing::read_csv(csv / "ROBOT_STATE.csv");
+  ASSERT_EQ(state.rows.size(), 300u);
+  EXPECT_EQ(state.at(299, "seq"), "306");
+  const auto progress = testing::read_csv(csv / "SAMPLE_EVOLOCO_PROGRESS.csv");
+  EXPECT_EQ(std::strtod(progress.at(0, "best_distance_m").c_str(), nullptr),
+            samples.evolver_progress.best_distance_m);
+  const auto cells = testing::read_csv(csv / "SAMPLE_EVOLOCO_ARCHIVE.cells.csv");
+  ASSERT_EQ(cells.rows.size(), 3u);
+  EXPECT_EQ(std::strtof(cells.at(1, "params[3]").c_str(), nullptr),
+            samples.archive.cells[1].params[3]);
+  const auto status = testing::read_csv(csv / "SAMPLE_CONTROLLER_STATUS.csv");
+  EXPECT_EQ(status.at(0, "fault_text"), samples.controller_status.fault_text);
+}
+
+TEST_F(LoggerProcess, LcmLogplayerPlaysTheFileBackAndASubscriberGetsEveryMessage) {
+  const fs::path log = record(scratch_.path() / "logs");
+  const LogSummary s = summarize_log(log);
+  ASSERT_FALSE(s.error);
+
+  lcm::LCM lcm(kDefaultLcmUrl);
+  ASSERT_TRUE(lcm.good());
+  struct Counter {
+    std::map<std::string, int64_t> n;
+    std::atomic<int64_t> total{0};
+    void handle(const lcm::ReceiveBuffer*, const std::string& channel) {
+      ++n[channel];
+      ++total;
+    }
+  } counter;
+  lcm::Subscription* sub = lcm.subscribe(".*", &Counter::handle, &counter);
+  sub->setQueueCapacity(100000);
+  std::atomic<bool> stop{false};
+  std::thread receiver([&] {
+    while (!stop) lcm.handleTimeout(20);
+  });
+  std::string out;
+  const int status = run({LCM_LOGPLAYER, "-s", "1", "-l", kDefaultLcmUrl, log.string()},
+                         scratch_.path() / "logplayer.txt", &out);
+  EXPECT_TRUE(testing::eventually([&] { return counter.total.load() >= s.events; }, 5s));
+  stop = true;
+  receiver.join();
+  EXPECT_EQ(status, 0) << out;
+  EXPECT_EQ(counter.total.load(), s.events);
+  for (const auto& [channel, st] : s.channels.channels()) {
+    EXPECT_EQ(counter.n[channel], st.messages) << channel;
+  }
+}
+
+TEST_F(LoggerProcess, ReplayToolPlaysTheLogOntoTheBusWithAChannelFilter) {
+  const fs::path log = record(scratch_.path() / "logs");
+  LcmBus bus({kDefaultLcmUrl, ""});
+  std::vector<int64_t> seqs;
+  int commands = 0;
+  auto s1 = bus.subscribe<robot_state_t>(
+      "ROBOT_STATE", [&](const robot_state_t& m, int64_t) { seqs.push_back(m.seq); });
+  auto s2 = bus.subscribe<joint_command_t>("ROBOT_COMMAND",
+                                           [&](const joint_command_t&, int64_t) { ++commands; });
+  s1.set_queue_capacity(10000);
+  std::atomic<bool> stop{false};
+  std::thread receiver([&] {
+    while (!stop) bus.handle_timeout_ms(20);
+  });
+  std::string out;
+  EXPECT_EQ(run({testing::bin_path("evoloco-log").string(), "replay", log.string(), "--speed", "4",
+                 "--channels", "ROBOT_STATE", "--lcm.url", kDefaultLcmUrl},
+                scratch_.path() / "replay.txt", &out),
+            0)
+      << out;
+  EXPECT_TRUE(testing::eventually([&] { return seqs.size() >= 300; }, 5s));
+  stop = true;
+  receiver.join();
+  EXPECT_EQ(seqs.size(), 300u);
+  EXPECT_EQ(commands, 0);
+  EXPECT_NE(out.find("published 300 events"), std::string::npos) << out;
+}
+
+TEST_F(LoggerProcess, AfterKillNineTheFileIsReadableUpToTheLastFlush) {
+  const fs::path dir = scratch_.path() / "logs";
+  auto logger = start_logger(dir, {"--log.flush_ms", "20"});
+  publish({"--count", "200", "--rate_hz", "2000", "--samples", "false"});
+  // 200 states + 200 commands + the run info, all flushed while the logger still runs.
+  ASSERT_TRUE(testing::eventually(
+      [&] {
+        const auto files = logs_in(dir);
+        return !files.empty() && summarize_log(files.front()).events == 401;
+      },
+      10s));
+  logger->signal(SIGKILL);
+  ASSERT_EQ(logger->wait_for(5s), 128 + SIGKILL);
+  const fs::path log = logs_in(dir).front();
+  const LogSummary s = summarize_log(log);
+  EXPECT_EQ(s.events, 401);
+  EXPECT_FALSE(s.error) << *s.error;
+  lcm::LogFile reference(log.string(), "r");
+  int n = 0;
+  while (reference.readNextEvent()) ++n;
+  EXPECT_EQ(n, 401);
+}
+
+TEST_F(LoggerProcess, TruncatedAndCorruptLogsGiveClearErrorsAndExportTheValidPart) {
+  const fs::path log = record(scratch_.path() / "logs");
+  // Offsets of the events, to cut and corrupt at known places.
+  std::vector<int64_t> offsets;
+  std::vector<std::string> channels;
+  {
+    LogReader r(log);
+    while (auto ev = r.next()) {
+      offsets.push_back(ev->offset);
+      channels.push_back(ev->channel);
+    }
+  }
+  ASSERT_GT(offsets.size(), 400u);
+  const fs::path cut = scratch_.path() / "cut.lcmlog";
+  fs::copy_file(log, cut);
+  fs::resize_file(cut, static_cast<uintmax_t>(offsets[300] + 30));  // inside event 300
+  const int states_before =
+      static_cast<int>(std::count(channels.begin(), channels.begin() + 300, "ROBOT_STATE"));
+
+  std::string out;
+  const fs::path csv = scratch_.path() / "csv";
+  EXPECT_EQ(run({testing::bin_path("evoloco-log").string(), "export", cut.string(), "--out",
+                 csv.string()},
+                scratch_.path() / "export.txt", &out),
+            1);
+  EXPECT_NE(
+      out.find(cut.string() + ": byte offset " + std::to_string(offsets[300]) + ": truncated"),
+      std::string::npos)
+      << out;
+  EXPECT_EQ(testing::read_csv(csv / "ROBOT_STATE.csv").rows.size(),
+            static_cast<size_t>(states_before));
+
+  const fs::path bad = scratch_.path() / "bad.lcmlog";
+  fs::copy_file(log, bad);
+  {
+    std::fstream f(bad, std::ios::in | std::ios::out | std::ios::binary);
+    f.seekp(offsets[120]);
+    f.put('\x55');
+  }
+  EXPECT_EQ(run({testing::bin_path("evoloco-log").string(), "stats", bad.string()},
+                scratch_.path() / "stats.txt", &out),
+            1);
+  EXPECT_NE(
+      out.find(bad.string() + ": byte offset " + std::to_string(offsets[120]) + ": bad sync word"),
+      std::string::npos)
+      << out;
+  EXPECT_NE(out.find("120 events"), std::string::npos) << out;
+}
+
+TEST_F(LoggerProcess, RotationWritesNumberedFilesEachStartingWithTheRunInfo) {
+  const fs::path dir = scratch_.path() / "logs";
+  record(dir, {"--log.rotate_mb", "0.05"});
+  const auto files = logs_in(dir);
+  ASSERT_GE(files.size(), 4u);
+  int64_t states = 0;
+  for (size_t i = 0; i < files.size(); ++i) {
+    char name[32];
+    std::snprintf(name, sizeof name, "run-%03zu.lcmlog", i);
+    EXPECT_EQ(files[i].filename(), name);
+    EXPECT_LE(fs::file_size(files[i]), 52429u);
+    LogReader r(files[i]);
+    auto first = r.next();
+    ASSERT_TRUE(first);
+    EXPECT_EQ(first->channel, kRunInfoChannel);
+    const LogSummary s = summarize_log(files[i]);
+    EXPECT_FALSE(s.error);
+    if (s.channels.channels().count("ROBOT_STATE"))
+      states += s.channels.channels().at("ROBOT_STATE").messages;
+  }
+  EXPECT_EQ(states, 300);
+}
+
+TEST_F(LoggerProcess, ChannelFiltersOfTheLogger) {
+  const fs::path log =
+      record(scratch_.path() / "logs",
+             {"--channels.include", "ROBOT_.*", "--channels.exclude", "ROBOT_COMMAND"},
+             "ROBOT_STATE", 300);
+  const LogSummary s = summarize_log(log);
+  std::vector<std::string> names;
+  for (const auto& [c, _] : s.channels.channels()) names.push_back(c);
+  EXPECT_EQ(names, (std::vector<std::string>{"EVOLOCO_RUN_INFO", "ROBOT_STATE"}));
+}
+
+TEST_F(LoggerProcess, ProgramsHaveHelpAndNameBadInput) {
+  std::string out;
+  const auto logger = testing::bin_path("evoloco-logger").string();
+  const auto tool = testing::bin_path("evoloco-log").string();
+  EXPECT_EQ(run({logger, "--help"}, scratch_.path() / "h1.txt", &out), 0);
+  EXPECT_NE(out.find("--channels.include"), std::string::npos);
+  EXPECT_EQ(run({logger, "--log.flush_ms", "abc"}, scratch_.path() / "h2.txt", &out), 2);
+  EXPECT_NE(out.find("log.flush_ms"), std::string::npos) << out;
+  EXPECT_EQ(run({logger, "--channels.include", "ROBOT_("}, scratch_.path() / "h3.txt", &out), 2);
+  EXPECT_NE(out.find("ROBOT_("), std::string::npos) << out;
+  EXPECT_EQ(run({tool, "--help"}, scratch_.path() / "h4.txt", &out), 0);
+  for (const char* cmd : {"stats", "export", "replay", "verify"}) {
+    EXPECT_EQ(run({tool, cmd, "--help"}, scratch_.path() / "h5.txt", &out), 0) << cmd;
+    EXPECT_NE(out.find(std::string("evoloco-log ") + cmd), std::string::npos) << out;
+  }
+  EXPECT_EQ(run({tool, "frobnicate"}, scratch_.path() / "h6.txt", &out), 2);
+  EXPECT_EQ(run({tool, "stats", "/nonexistent.lcmlog"}, scratch_.path() / "h7.txt", &out), 2);
+  EXPECT_NE(out.find("/nonexistent.lcmlog"), std::string::npos) << out;
+}
+
+TEST_F(LoggerProcess, VerifyToolReproducesTheCommandsOfARecordedRun) {
+  const fs::path log = record(scratch_.path() / "logs");
+  std::string out;
+  // The publisher's commands come from pd_hold with the nominal stance, kp 80, kd 2.
+  EXPECT_EQ(run({testing::bin_path("evoloco-log").string(), "verify", log.string()},
+                scratch_.path() / "verify.txt", &out),
+            0)
+      << out;
+  EXPECT_NE(out.find("300 compared, 300 equal"), std::string::npos) << out;
+  EXPECT_EQ(run({testing::bin_path("evoloco-log").string(), "verify", log.string(), "--kp", "81"},
+                scratch_.path() / "verify2.txt", &out),
+            1);
+  EXPECT_NE(out.find("first difference: command answering state seq 0"), std::string::npos) << out;
+}
+
+}  // namespace
+}  // namespace evoloco
