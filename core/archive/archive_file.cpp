@@ -33,10 +33,13 @@ std::string compute_archive_id(const archive_t& a) {
   f.value(a.num_hidden);
   f.value(a.num_outputs);
   f.text(a.activation);
+  f.value(a.seed);
+  f.value(a.evaluations);
+  f.value(a.steps);
+  f.text(a.config_text);
   f.value(a.num_cells);
   for (const auto& c : a.cells) {
     f.value(static_cast<int8_t>(c.filled));
-    if (!c.filled) continue;
     f.value(c.fitness);
     f.value(c.heading_rad);
     f.value(c.final_x);
@@ -50,7 +53,9 @@ std::string compute_archive_id(const archive_t& a) {
   return hex;
 }
 
-void set_archive_id(archive_t& a) { a.archive_id = compute_archive_id(a); }
+void set_archive_id(archive_t& a) {
+  a.archive_id = compute_archive_id(a);
+}
 
 std::vector<uint8_t> encode_archive(const archive_t& a) {
   std::vector<uint8_t> buf(static_cast<size_t>(a.getEncodedSize()));
@@ -74,7 +79,12 @@ archive_t decode_archive(const void* data, size_t size, const std::string& sourc
     throw ArchiveError(where + "not an evoloco archive_t (foreign LCM fingerprint)");
   }
   archive_t a;
-  const int used = a.decode(data, 0, static_cast<int>(size));
+  int used = -1;
+  try {
+    used = a.decode(data, 0, static_cast<int>(size));
+  } catch (const std::exception&) {  // e.g. a corrupt string length
+    used = -1;
+  }
   if (used < 0) throw ArchiveError(where + "truncated or corrupt (LCM decoding failed)");
   if (static_cast<size_t>(used) != size) {
     throw ArchiveError(where + "corrupt (" + std::to_string(size - used) +
@@ -106,18 +116,22 @@ void save_archive(const std::filesystem::path& path, const archive_t& a) {
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
     if (!out) throw ArchiveError("archive: cannot write '" + tmp + "'");
-    out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+    out.write(reinterpret_cast<const char*>(bytes.data()),
+              static_cast<std::streamsize>(bytes.size()));
     if (!out) throw ArchiveError("archive: writing '" + tmp + "' failed");
   }
   std::error_code ec;
   std::filesystem::rename(tmp, path, ec);
-  if (ec) throw ArchiveError("archive: cannot rename '" + tmp + "' to '" + path.string() + "': " + ec.message());
+  if (ec)
+    throw ArchiveError("archive: cannot rename '" + tmp + "' to '" + path.string() +
+                       "': " + ec.message());
 }
 
 archive_t load_archive(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ArchiveError("archive '" + path.string() + "': cannot open");
-  const std::vector<char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::vector<char> bytes((std::istreambuf_iterator<char>(in)),
+                                std::istreambuf_iterator<char>());
   return decode_archive(bytes.data(), bytes.size(), path.string());
 }
 

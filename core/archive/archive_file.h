@@ -19,7 +19,8 @@ class ArchiveError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// Content hash (FNV-1a 64, hex) over gait, robot, network shape and every cell's contents.
+// Content hash (FNV-1a 64, hex) over every field except utime, seq and wall_s (transport and
+// timing) and the id itself: robot, gait, network shape, seed, counts, config text, cells.
 std::string compute_archive_id(const archive_t& archive);
 void set_archive_id(archive_t& archive);
 

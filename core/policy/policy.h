@@ -14,7 +14,7 @@
 
 namespace evoloco {
 
-inline constexpr int kMaxPolicyInputs = 10 + 4 * 8;   // 10 + 4 per foot, up to kMaxFeet
+inline constexpr int kMaxPolicyInputs = 10 + 4 * 8;  // 10 + 4 per foot, up to kMaxFeet
 inline constexpr int kMaxPolicyOutputs = 3 * 8;
 inline constexpr int kMaxPolicyHidden = 32;
 
@@ -26,9 +26,7 @@ struct PolicyShape {
   static PolicyShape for_feet(int num_feet, int num_hidden = 5) {
     return {10 + 4 * num_feet, num_hidden, 3 * num_feet};
   }
-  int num_params() const {
-    return num_hidden * (num_inputs + 1) + num_outputs * (num_hidden + 1);
-  }
+  int num_params() const { return num_hidden * (num_inputs + 1) + num_outputs * (num_hidden + 1); }
   bool operator==(const PolicyShape&) const = default;
 };
 

@@ -1,5 +1,6 @@
 #include "core/srbd/descriptor.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -13,11 +14,10 @@ double wrap_angle(double a) {
 }
 
 int heading_cell(double heading_rad, int num_cells) {
+  if (heading_rad >= std::numbers::pi) return 0;  // +pi is the direction of -pi
   const double d = 2 * std::numbers::pi / num_cells;
-  int c = static_cast<int>(std::floor((heading_rad + std::numbers::pi) / d));
-  c %= num_cells;  // +pi -> cell 0
-  if (c < 0) c += num_cells;
-  return c;
+  const int c = static_cast<int>(std::floor((heading_rad + std::numbers::pi) / d));
+  return std::clamp(c, 0, num_cells - 1);  // rounding just below +pi stays in the last cell
 }
 
 double cell_center_heading(int cell, int num_cells) {

@@ -16,14 +16,12 @@ double episode_fitness(const EpisodeSums& s, double x, double y, int total_steps
   const double yaw_dev = 1.0 - (std::cos(alpha) * s.cos_yaw + std::sin(alpha) * s.sin_yaw) / n;
   const double fall_fraction =
       static_cast<double>(s.fallen_steps + s.lost_steps) / std::max(1, total_steps);
-  return std::hypot(x, y) - w.lateral * std::sqrt(lat2) - w.yaw * yaw_dev -
-         w.tilt * s.tilt2 / n - w.height * s.height2 / n - w.box * s.box / n -
-         w.fall * fall_fraction;
+  return std::hypot(x, y) - w.lateral * std::sqrt(lat2) - w.yaw * yaw_dev - w.tilt * s.tilt2 / n -
+         w.height * s.height2 / n - w.box * s.box / n - w.fall * fall_fraction;
 }
 
 EpisodeResult run_episode(const PolicyRunner& runner, std::span<const float> params,
-                          const EpisodeRules& rules, const FitnessWeights& weights,
-                          int num_cells) {
+                          const EpisodeRules& rules, const FitnessWeights& weights, int num_cells) {
   return run_episode(runner, params, rules, weights, num_cells,
                      [](const SrbdState&, const FootForces&) {});
 }

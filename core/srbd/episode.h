@@ -12,9 +12,9 @@ namespace evoloco {
 enum class ViolationRule { penalise, terminate };
 
 struct EpisodeRules {
-  int steps = 1000;                  // 10 s at dt 0.01
-  double min_height_m = 0.25;        // COM below: fallen
-  double max_tilt_rad = 0.8;         // |roll| or |pitch| (Euler XYZ a, b) above: fallen
+  int steps = 1000;            // 10 s at dt 0.01
+  double min_height_m = 0.25;  // COM below: fallen
+  double max_tilt_rad = 0.8;   // |roll| or |pitch| (Euler XYZ a, b) above: fallen
   ViolationRule on_fall = ViolationRule::penalise;
   ViolationRule on_box = ViolationRule::penalise;  // a stance foot outside its box
 };
@@ -33,25 +33,25 @@ struct FitnessWeights {
 // Sums over the steps t = 1..N of an episode, enough to compute the fitness once theta is
 // known at the end (no trajectory is stored).
 struct EpisodeSums {
-  int steps = 0;          // N
+  int steps = 0;                  // N
   double xx = 0, yy = 0, xy = 0;  // displacement from the start, m^2
   double cos_yaw = 0, sin_yaw = 0;
-  double tilt2 = 0;       // rad^2
-  double height2 = 0;     // m^2
-  double box = 0;         // m
+  double tilt2 = 0;    // rad^2
+  double height2 = 0;  // m^2
+  double box = 0;      // m
   int fallen_steps = 0;
-  int lost_steps = 0;     // steps not run after a terminating violation
+  int lost_steps = 0;  // steps not run after a terminating violation
 };
 
 struct EpisodeResult {
-  bool valid = false;     // false: the state became non-finite
+  bool valid = false;  // false: the state became non-finite
   double fitness = 0;
   double final_x = 0, final_y = 0;  // m, displacement of the COM from the start, world
   double final_yaw = 0;             // rad, heading yaw at the end
   double heading = 0;               // rad, atan2(final_y, final_x)
   int cell = 0;
-  int steps = 0;                    // steps simulated
-  bool terminated = false;          // ended early by a rule
+  int steps = 0;            // steps simulated
+  bool terminated = false;  // ended early by a rule
 };
 
 double episode_fitness(const EpisodeSums& sums, double final_x, double final_y, int total_steps,
@@ -64,8 +64,7 @@ EpisodeResult run_episode(const PolicyRunner& runner, std::span<const float> par
                           const EpisodeRules& rules, const FitnessWeights& weights, int num_cells,
                           OnStep&& on_step);
 EpisodeResult run_episode(const PolicyRunner& runner, std::span<const float> params,
-                          const EpisodeRules& rules, const FitnessWeights& weights,
-                          int num_cells);
+                          const EpisodeRules& rules, const FitnessWeights& weights, int num_cells);
 
 // ----------------------------------------------------------------------------------------
 template <class OnStep>
@@ -92,7 +91,8 @@ EpisodeResult run_episode(const PolicyRunner& runner, std::span<const float> par
     for (int i = 0; i < model.num_feet(); ++i) {
       if (s.feet[i].stance) box += model.box_excess(model.foot_offset_body(s, i));
     }
-    const bool fallen = s.p_world.z() < rules.min_height_m || std::abs(e.x()) > rules.max_tilt_rad ||
+    const bool fallen = s.p_world.z() < rules.min_height_m ||
+                        std::abs(e.x()) > rules.max_tilt_rad ||
                         std::abs(e.y()) > rules.max_tilt_rad;
     ++sums.steps;
     sums.xx += x * x;

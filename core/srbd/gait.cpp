@@ -34,7 +34,11 @@ Gait Gait::make(const std::string& name, int cycle_steps, int swing_steps,
   return g;
 }
 
-Gait Gait::trot() { return make("trot", 60, 25, {0, 25, 25, 0}); }
-Gait Gait::jump() { return make("jump", 60, 20, {20, 20, 20, 20}); }
+Gait Gait::trot() {
+  return make("trot", 60, 25, {0, 25, 25, 0});
+}
+Gait Gait::jump() {
+  return make("jump", 60, 20, {20, 20, 20, 20});
+}
 
 }  // namespace evoloco

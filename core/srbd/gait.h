@@ -14,8 +14,8 @@ inline constexpr int kMaxFeet = 8;
 
 struct Gait {
   std::string name;
-  int cycle_steps = 60;                    // T
-  int swing_steps = 25;                    // T_swing < T
+  int cycle_steps = 60;  // T
+  int swing_steps = 25;  // T_swing < T
   int num_feet = 4;
   std::array<int, kMaxFeet> initial_phase{};  // steps, per foot in the robot's foot order
 

@@ -1,12 +1,15 @@
 #include "core/srbd/policy_runner.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
 namespace evoloco {
 
 PolicyRunner::PolicyRunner(const SrbdModel& model, const ForceMapping& mapping, int num_hidden)
-    : model_(model), mapping_(mapping), shape_(PolicyShape::for_feet(model.num_feet(), num_hidden)) {
+    : model_(model),
+      mapping_(mapping),
+      shape_(PolicyShape::for_feet(model.num_feet(), num_hidden)) {
   if (num_hidden < 1 || num_hidden > kMaxPolicyHidden) {
     throw std::invalid_argument("policy: hidden neurons must be within [1, " +
                                 std::to_string(kMaxPolicyHidden) + "]");
@@ -38,11 +41,48 @@ void PolicyRunner::forces_from_outputs(const SrbdState& s, std::span<const doubl
   const double yaw = heading_yaw(s.R_world_body);
   const double c = std::cos(yaw), sn = std::sin(yaw);
   const double ft_scale = mapping_.tangential_ratio * model_.parameters().options.mu;
+  Eigen::Vector2d tau_xy = Eigen::Vector2d::Zero();  // N m, world, wanted roll/pitch torque
+  int n_stance = 0;
+  for (int i = 0; i < model_.num_feet(); ++i) n_stance += s.feet[i].stance ? 1 : 0;
+  if ((mapping_.attitude_kp > 0 || mapping_.attitude_kd > 0) && n_stance > 0) {
+    const Eigen::Vector3d z_body = s.R_world_body.col(2);
+    const Eigen::Vector3d tilt = Eigen::Vector3d::UnitZ().cross(z_body);  // ~ (roll, pitch, 0)
+    const Eigen::Vector3d omega_world = s.R_world_body * s.omega_body;
+    tau_xy = -mapping_.attitude_kp * tilt.head<2>() - mapping_.attitude_kd * omega_world.head<2>();
+  }
+  double tau_z = 0, r2_sum = 0;  // yaw-rate damper
+  if (mapping_.yaw_kd > 0 && n_stance > 0) {
+    tau_z = -mapping_.yaw_kd * (s.R_world_body * s.omega_body).z();
+    for (int i = 0; i < model_.num_feet(); ++i) {
+      if (s.feet[i].stance)
+        r2_sum += (s.feet[i].position_world - s.p_world).head<2>().squaredNorm();
+    }
+  }
+  double dfz = 0;  // N per stance foot, height stabiliser
+  if (n_stance > 0) {
+    const auto& p = model_.parameters();
+    dfz = p.mass *
+          (-mapping_.height_kp * (s.p_world.z() - p.start_height) -
+           mapping_.height_kd * s.v_world.z()) /
+          n_stance;
+  }
   for (int i = 0; i < model_.num_feet(); ++i) {
     const double fz = f0_ * (1.0 + mapping_.residual * out[3 * i + 2]);
     const double fx_h = ft_scale * fz * out[3 * i + 0];
     const double fy_h = ft_scale * fz * out[3 * i + 1];
     wanted[i] = Eigen::Vector3d(c * fx_h - sn * fy_h, sn * fx_h + c * fy_h, fz);
+    if (n_stance > 0 && s.feet[i].stance) {
+      // A tangential force f at a foot h below the COM gives the torque (h f_y, -h f_x).
+      const double h = std::max(0.1, s.p_world.z() - s.feet[i].position_world.z());
+      wanted[i].x() += -tau_xy.y() / (n_stance * h);
+      wanted[i].y() += tau_xy.x() / (n_stance * h);
+      wanted[i].z() += dfz;
+      if (r2_sum > 1e-6) {
+        const Eigen::Vector3d r = s.feet[i].position_world - s.p_world;
+        wanted[i].x() += -tau_z * r.y() / r2_sum;
+        wanted[i].y() += tau_z * r.x() / r2_sum;
+      }
+    }
   }
 }
 

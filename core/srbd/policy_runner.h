@@ -9,7 +9,15 @@
 // Outputs o (3 per foot, each in (-1, 1)): normal force f_z = F0 (1 + residual o_z) with the
 // gravity-compensating baseline F0 = m g T / (n (T - T_swing)); tangential forces
 // tangential_ratio * mu * f_z * (o_x, o_y) in the heading frame (body yaw about world z),
-// rotated to world. The model then applies its own limits (SrbdModel::project_force).
+// rotated to world. An optional fixed attitude stabiliser (attitude_kp/kd > 0, a choice beyond
+// the paper, see docs/evolver.md) adds to every stance foot the tangential force that makes
+// the roll/pitch torque tau = -kp (e_z x z_body) - kd omega_world,xy, shared equally
+// (f_x = -tau_y / (n_stance h), f_y = tau_x / (n_stance h), h = COM height above the foot),
+// a yaw-rate damper (yaw_kd > 0) adds tau_z = -yaw_kd omega_world,z through tangential forces
+// tau_z (-r_y, r_x) / sum |r_xy|^2 (r = foot - COM),
+// and an optional height stabiliser (height_kp/kd > 0) adds m (-kp (z - z_start) - kd v_z) /
+// n_stance to every stance foot's normal force.
+// The model then applies its own limits (SrbdModel::project_force).
 #include <span>
 
 #include "core/policy/policy.h"
@@ -20,6 +28,11 @@ namespace evoloco {
 struct ForceMapping {
   double residual = 0.5;          // normal force range F0 (1 +- residual)
   double tangential_ratio = 0.3;  // tangential up to this times mu times normal
+  double attitude_kp = 0.0;       // N m / rad, roll/pitch stabiliser (0: off)
+  double attitude_kd = 0.0;       // N m s / rad
+  double yaw_kd = 0.0;            // N m s / rad, yaw-rate damper (0: off)
+  double height_kp = 0.0;         // 1/s^2, height stabiliser (0: off)
+  double height_kd = 0.0;         // 1/s
 };
 
 class PolicyRunner {

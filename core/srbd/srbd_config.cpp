@@ -7,40 +7,53 @@
 namespace evoloco {
 
 void add_srbd_options(po::options_description& o) {
-  o.add_options()
-      ("robot.description", po::value<std::string>()->default_value("config/robots/anymal.ini"),
-       "robot description INI (URDF, feet, nominal stance)")
-      ("gait.name", po::value<std::string>()->default_value("trot"), "gait name")
-      ("gait.cycle_steps", po::value<int>()->default_value(60), "T, steps per gait cycle")
-      ("gait.swing_steps", po::value<int>()->default_value(25), "T_swing, steps in swing")
-      ("gait.initial_phase", po::value<std::string>()->default_value("0 25 25 0"),
-       "steps, one per foot in the robot's foot order (LF RF LH RH)")
-      ("model.dt", po::value<double>()->default_value(0.01), "s, integration step")
-      ("model.gravity", po::value<double>()->default_value(9.81), "m/s^2")
-      ("model.mu", po::value<double>()->default_value(1.0), "friction coefficient (pyramid)")
-      ("model.normal_force_min", po::value<double>()->default_value(0.0), "N per stance foot")
-      ("model.normal_force_max", po::value<double>()->default_value(250.0), "N per stance foot")
-      ("model.k_foot", po::value<double>()->default_value(0.4), "s, Raibert foot placement gain")
-      ("model.box_half_extent", po::value<std::string>()->default_value("0.15 0.10 0.10"),
-       "m, x y z half sizes of each foot's kinematic box (body axes)")
-      ("model.unload_outside_box", po::value<bool>()->default_value(true),
-       "a stance foot outside its box exerts no force")
-      ("policy.hidden", po::value<int>()->default_value(5), "hidden neurons")
-      ("policy.residual", po::value<double>()->default_value(0.5),
-       "normal force = baseline (1 + residual * output)")
-      ("policy.tangential_ratio", po::value<double>()->default_value(0.3),
-       "tangential force up to ratio * mu * normal")
-      ("episode.steps", po::value<int>()->default_value(1000), "steps per episode")
-      ("episode.min_height", po::value<double>()->default_value(0.25), "m, COM below: fallen")
-      ("episode.max_tilt", po::value<double>()->default_value(0.8), "rad, |roll|,|pitch| above: fallen")
-      ("episode.on_fall", po::value<std::string>()->default_value("penalise"), "penalise | terminate")
-      ("episode.on_box", po::value<std::string>()->default_value("penalise"), "penalise | terminate")
-      ("fitness.lateral", po::value<double>()->default_value(1.0), "weight, per m RMS")
-      ("fitness.yaw", po::value<double>()->default_value(2.0), "weight of mean 1 - cos(yaw - alpha)")
-      ("fitness.tilt", po::value<double>()->default_value(2.0), "weight, per rad^2")
-      ("fitness.height", po::value<double>()->default_value(20.0), "weight, per m^2")
-      ("fitness.box", po::value<double>()->default_value(20.0), "weight, per m")
-      ("fitness.fall", po::value<double>()->default_value(5.0), "weight of the fallen fraction");
+  o.add_options()("robot.description",
+                  po::value<std::string>()->default_value("config/robots/anymal.ini"),
+                  "robot description INI (URDF, feet, nominal stance)")(
+      "gait.name", po::value<std::string>()->default_value("trot"), "gait name")(
+      "gait.cycle_steps", po::value<int>()->default_value(60), "T, steps per gait cycle")(
+      "gait.swing_steps", po::value<int>()->default_value(25), "T_swing, steps in swing")(
+      "gait.initial_phase", po::value<std::string>()->default_value("0 25 25 0"),
+      "steps, one per foot in the robot's foot order (LF RF LH RH)")(
+      "model.dt", po::value<double>()->default_value(0.01), "s, integration step")(
+      "model.gravity", po::value<double>()->default_value(9.81), "m/s^2")(
+      "model.mu", po::value<double>()->default_value(1.0), "friction coefficient (pyramid)")(
+      "model.normal_force_min", po::value<double>()->default_value(0.0), "N per stance foot")(
+      "model.normal_force_max", po::value<double>()->default_value(250.0), "N per stance foot")(
+      "model.k_foot", po::value<double>()->default_value(0.4), "s, Raibert foot placement gain")(
+      "model.box_half_extent", po::value<std::string>()->default_value("0.15 0.10 0.10"),
+      "m, x y z half sizes of each foot's kinematic box (body axes)")(
+      "model.start_height_offset", po::value<double>()->default_value(0.0),
+      "m, start the COM this much above the nominal stance height")(
+      "model.unload_outside_box", po::value<bool>()->default_value(true),
+      "a stance foot outside its box exerts no force")(
+      "policy.hidden", po::value<int>()->default_value(5), "hidden neurons")(
+      "policy.residual", po::value<double>()->default_value(0.5),
+      "normal force = baseline (1 + residual * output)")(
+      "policy.tangential_ratio", po::value<double>()->default_value(0.3),
+      "tangential force up to ratio * mu * normal")(
+      "policy.attitude_kp", po::value<double>()->default_value(0.0),
+      "N m/rad, fixed roll/pitch stabiliser under the network (0: off, the paper's policy)")(
+      "policy.attitude_kd", po::value<double>()->default_value(0.0), "N m s/rad")(
+      "policy.yaw_kd", po::value<double>()->default_value(0.0),
+      "N m s/rad, fixed yaw-rate damper under the network (0: off)")(
+      "policy.height_kp", po::value<double>()->default_value(0.0),
+      "1/s^2, fixed height stabiliser under the network (0: off)")(
+      "policy.height_kd", po::value<double>()->default_value(0.0), "1/s")(
+      "episode.steps", po::value<int>()->default_value(1000), "steps per episode")(
+      "episode.min_height", po::value<double>()->default_value(0.25), "m, COM below: fallen")(
+      "episode.max_tilt", po::value<double>()->default_value(0.8),
+      "rad, |roll|,|pitch| above: fallen")(
+      "episode.on_fall", po::value<std::string>()->default_value("penalise"),
+      "penalise | terminate")("episode.on_box", po::value<std::string>()->default_value("penalise"),
+                              "penalise | terminate")(
+      "fitness.lateral", po::value<double>()->default_value(1.0), "weight, per m RMS")(
+      "fitness.yaw", po::value<double>()->default_value(2.0),
+      "weight of mean 1 - cos(yaw - alpha)")(
+      "fitness.tilt", po::value<double>()->default_value(2.0), "weight, per rad^2")(
+      "fitness.height", po::value<double>()->default_value(20.0), "weight, per m^2")(
+      "fitness.box", po::value<double>()->default_value(20.0), "weight, per m")(
+      "fitness.fall", po::value<double>()->default_value(5.0), "weight of the fallen fraction");
 }
 
 namespace {
@@ -79,9 +92,15 @@ SrbdSetup srbd_setup(const Config& c) {
   }
   s.model.box_half_extent = Eigen::Vector3d(box[0], box[1], box[2]);
   s.model.unload_outside_box = c.get<bool>("model.unload_outside_box");
+  s.model.start_height_offset_m = c.get_in_range<double>("model.start_height_offset", -1.0, 1.0);
   s.num_hidden = c.get_in_range<int>("policy.hidden", 1, kMaxPolicyHidden);
   s.mapping.residual = c.get_in_range<double>("policy.residual", 0.0, 1.0);
   s.mapping.tangential_ratio = c.get_in_range<double>("policy.tangential_ratio", 0.0, 1.0);
+  s.mapping.attitude_kp = c.get_in_range<double>("policy.attitude_kp", 0.0, 1e5);
+  s.mapping.attitude_kd = c.get_in_range<double>("policy.attitude_kd", 0.0, 1e5);
+  s.mapping.yaw_kd = c.get_in_range<double>("policy.yaw_kd", 0.0, 1e5);
+  s.mapping.height_kp = c.get_in_range<double>("policy.height_kp", 0.0, 1e5);
+  s.mapping.height_kd = c.get_in_range<double>("policy.height_kd", 0.0, 1e5);
   s.rules.steps = c.get_in_range<int>("episode.steps", 1, 10000000);
   s.rules.min_height_m = c.get_in_range<double>("episode.min_height", -10.0, 10.0);
   s.rules.max_tilt_rad = c.get_in_range<double>("episode.max_tilt", 0.0, 4.0);

@@ -40,7 +40,7 @@ SrbdModel::SrbdModel(const SrbdModelParameters& parameters, const Gait& gait)
 
 SrbdState SrbdModel::initial_state() const {
   SrbdState s;
-  s.p_world = Eigen::Vector3d(0, 0, p_.start_height);
+  s.p_world = Eigen::Vector3d(0, 0, p_.start_height + p_.options.start_height_offset_m);
   s.num_feet = p_.num_feet;
   for (int i = 0; i < p_.num_feet; ++i) {
     FootState& f = s.feet[i];
@@ -54,7 +54,8 @@ SrbdState SrbdModel::initial_state() const {
 }
 
 Eigen::Vector3d SrbdModel::project_force(const Eigen::Vector3d& wanted) const {
-  const double fn = std::clamp(wanted.z(), p_.options.normal_force_min, p_.options.normal_force_max);
+  const double fn =
+      std::clamp(wanted.z(), p_.options.normal_force_min, p_.options.normal_force_max);
   const double ft = p_.options.mu * fn;
   return {std::clamp(wanted.x(), -ft, ft), std::clamp(wanted.y(), -ft, ft), fn};
 }
@@ -86,8 +87,7 @@ void SrbdModel::step(SrbdState& s, const FootForces& wanted, FootForces* applied
   for (int i = 0; i < p_.num_feet; ++i) {
     Eigen::Vector3d f = Eigen::Vector3d::Zero();
     const FootState& foot = s.feet[i];
-    if (foot.stance &&
-        !(p_.options.unload_outside_box && box_excess(foot_offset_body(s, i)) > 0)) {
+    if (foot.stance && !(p_.options.unload_outside_box && box_excess(foot_offset_body(s, i)) > 0)) {
       f = project_force(wanted[i]);
     }
     if (applied) (*applied)[i] = f;
@@ -140,7 +140,9 @@ Eigen::Vector3d euler_xyz(const Eigen::Matrix3d& R) {
   return {a, b, c};
 }
 
-double heading_yaw(const Eigen::Matrix3d& R) { return std::atan2(R(1, 0), R(0, 0)); }
+double heading_yaw(const Eigen::Matrix3d& R) {
+  return std::atan2(R(1, 0), R(0, 0));
+}
 
 bool all_finite(const SrbdState& s) {
   return s.p_world.allFinite() && s.v_world.allFinite() && s.R_world_body.allFinite() &&

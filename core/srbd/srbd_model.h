@@ -27,21 +27,22 @@ using FootForces = std::array<Eigen::Vector3d, kMaxFeet>;  // N, world frame
 // Choices of the model that are not the robot's geometry (config section [model]).
 struct SrbdOptions {
   double dt_s = 0.01;
-  double gravity = 9.81;                 // m/s^2, along -z
-  double mu = 1.0;                       // friction coefficient (pyramid)
-  double normal_force_min = 0.0;         // N, per stance foot
-  double normal_force_max = 250.0;       // N, per stance foot (what 40 N m joints can push)
-  double k_foot_s = 0.4;                 // s, Raibert gain
+  double gravity = 9.81;            // m/s^2, along -z
+  double mu = 1.0;                  // friction coefficient (pyramid)
+  double normal_force_min = 0.0;    // N, per stance foot
+  double normal_force_max = 250.0;  // N, per stance foot (what 40 N m joints can push)
+  double k_foot_s = 0.4;            // s, Raibert gain
   Eigen::Vector3d box_half_extent{0.15, 0.10, 0.10};  // m, foot box around nominal, body axes
-  bool unload_outside_box = true;        // a stance foot outside its box exerts no force
+  bool unload_outside_box = true;      // a stance foot outside its box exerts no force
+  double start_height_offset_m = 0.0;  // start the COM this much above the nominal height
 };
 
 struct SrbdModelParameters {
-  double mass = 0;                        // kg
-  Eigen::Matrix3d inertia_body;           // kg m^2, about the COM, body axes
+  double mass = 0;               // kg
+  Eigen::Matrix3d inertia_body;  // kg m^2, about the COM, body axes
   int num_feet = 0;
   std::array<Eigen::Vector3d, kMaxFeet> nominal_foot_body{};  // m, contact point rel. COM, body
-  double start_height = 0;                // m, COM height at the nominal stance
+  double start_height = 0;                                    // m, COM height at the nominal stance
   SrbdOptions options;
 
   // From RobotModel::srbd_parameters(): nominal feet = feet_body - com_body, start height =
@@ -50,19 +51,19 @@ struct SrbdModelParameters {
 };
 
 struct FootState {
-  Eigen::Vector3d position_world = Eigen::Vector3d::Zero();  // m; in swing: the lift-off point
+  Eigen::Vector3d position_world = Eigen::Vector3d::Zero();       // m; in swing: the lift-off point
   Eigen::Vector3d next_foothold_world = Eigen::Vector3d::Zero();  // m, planned at lift-off
-  int phase = 0;                                              // steps since the start (+ offset)
+  int phase = 0;  // steps since the start (+ offset)
   bool stance = true;
 };
 
 struct SrbdState {
-  Eigen::Vector3d p_world = Eigen::Vector3d::Zero();      // m, COM
-  Eigen::Vector3d v_world = Eigen::Vector3d::Zero();      // m/s
+  Eigen::Vector3d p_world = Eigen::Vector3d::Zero();  // m, COM
+  Eigen::Vector3d v_world = Eigen::Vector3d::Zero();  // m/s
   Eigen::Matrix3d R_world_body = Eigen::Matrix3d::Identity();
-  Eigen::Vector3d omega_body = Eigen::Vector3d::Zero();   // rad/s, body frame
+  Eigen::Vector3d omega_body = Eigen::Vector3d::Zero();  // rad/s, body frame
   int num_feet = 0;
-  int step = 0;                                           // steps taken
+  int step = 0;  // steps taken
   std::array<FootState, kMaxFeet> feet{};
 };
 
@@ -74,8 +75,8 @@ class SrbdModel {
   const Gait& gait() const { return gait_; }
   int num_feet() const { return p_.num_feet; }
 
-  // At rest at the start height, level, feet at their nominal points on the ground, phases
-  // from the gait; every foot's planned foothold is its nominal point.
+  // At rest at the start height (+ start_height_offset_m), level, feet at their nominal points on
+  // the ground, phases from the gait; every foot's planned foothold is its nominal point.
   SrbdState initial_state() const;
 
   // The force a stance foot can exert for a wanted one: normal (z) clamped to

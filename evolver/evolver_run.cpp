@@ -1,0 +1,161 @@
+#include "evolver/evolver_run.h"
+
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <iterator>
+#include <sstream>
+#include <stdexcept>
+#include <vector>
+
+#include "core/archive/archive_file.h"
+
+namespace evoloco {
+
+namespace {
+constexpr const char* kMagic = "EVOLOCO-CHECKPOINT 1";
+
+uint64_t text_hash(const std::string& s) {
+  uint64_t h = 1469598103934665603ull;
+  for (unsigned char ch : s) h = (h ^ ch) * 1099511628211ull;
+  return h;
+}
+}  // namespace
+
+EvolverRun::EvolverRun(MapElites& me, BatchEvaluator& evaluator, const RunOptions& options)
+    : me_(me), eval_(evaluator), opt_(options) {
+  if (eval_.num_params() != me_.num_params()) {
+    throw std::invalid_argument("evolver: evaluator and archive disagree on the parameter count");
+  }
+  if (opt_.resume && !opt_.checkpoint.empty()) resumed_ = load_checkpoint();
+}
+
+// Text header (one "key value" per line) then the LCM-encoded archive_t of the cells.
+void EvolverRun::save_checkpoint() const {
+  if (opt_.checkpoint.empty()) return;
+  // The cells travel as an archive_t whose nominal shape I-1-1 has P = (I + 1) + 2 parameters.
+  ArchiveInfo info;
+  info.num_inputs = me_.num_params() - 3;
+  info.num_hidden = 1;
+  info.num_outputs = 1;
+  info.seed = static_cast<int64_t>(opt_.seed);
+  const auto bytes = encode_archive(to_archive(me_, info, 0, 0));
+  std::ostringstream head;
+  head.precision(17);
+  head << kMagic << "\n"
+       << "seed " << opt_.seed << "\n"
+       << "config_hash " << text_hash(opt_.config_text) << "\n"
+       << "generation " << c_.generation << "\n"
+       << "evaluations " << c_.evaluations << "\n"
+       << "steps " << c_.steps << "\n"
+       << "invalid " << c_.invalid << "\n"
+       << "wall_s " << c_.wall_s << "\n"
+       << "full_coverage_s " << c_.full_coverage_s << "\n"
+       << "full_coverage_evaluations " << c_.full_coverage_evaluations << "\n"
+       << "archive_bytes " << bytes.size() << "\n";
+  const auto tmp = opt_.checkpoint.string() + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw std::runtime_error("evolver: cannot write checkpoint '" + tmp + "'");
+    const std::string h = head.str();
+    out.write(h.data(), static_cast<std::streamsize>(h.size()));
+    out.write(reinterpret_cast<const char*>(bytes.data()),
+              static_cast<std::streamsize>(bytes.size()));
+    if (!out) throw std::runtime_error("evolver: writing checkpoint '" + tmp + "' failed");
+  }
+  std::filesystem::rename(tmp, opt_.checkpoint);
+}
+
+bool EvolverRun::load_checkpoint() {
+  std::ifstream in(opt_.checkpoint, std::ios::binary);
+  if (!in) return false;  // nothing to resume: a fresh run
+  const std::string where = "checkpoint '" + opt_.checkpoint.string() + "': ";
+  std::string line;
+  if (!std::getline(in, line) || line != kMagic) {
+    throw std::runtime_error(where + "not an evoloco checkpoint");
+  }
+  uint64_t seed = 0, config_hash = 0;
+  size_t nbytes = 0;
+  for (int k = 0; k < 10; ++k) {
+    std::string key;
+    if (!(in >> key)) throw std::runtime_error(where + "truncated header");
+    if (key == "seed")
+      in >> seed;
+    else if (key == "config_hash")
+      in >> config_hash;
+    else if (key == "generation")
+      in >> c_.generation;
+    else if (key == "evaluations")
+      in >> c_.evaluations;
+    else if (key == "steps")
+      in >> c_.steps;
+    else if (key == "invalid")
+      in >> c_.invalid;
+    else if (key == "wall_s")
+      in >> c_.wall_s;
+    else if (key == "full_coverage_s")
+      in >> c_.full_coverage_s;
+    else if (key == "full_coverage_evaluations")
+      in >> c_.full_coverage_evaluations;
+    else if (key == "archive_bytes")
+      in >> nbytes;
+    else
+      throw std::runtime_error(where + "unknown header key '" + key + "'");
+    if (!in) throw std::runtime_error(where + "bad value for '" + key + "'");
+  }
+  in.get();  // the newline after the header
+  if (seed != opt_.seed) {
+    throw std::runtime_error(where + "was written with seed " + std::to_string(seed) +
+                             ", this run has seed " + std::to_string(opt_.seed));
+  }
+  if (config_hash != text_hash(opt_.config_text)) {
+    throw std::runtime_error(where + "was written with a different configuration");
+  }
+  std::vector<char> bytes(nbytes);
+  in.read(bytes.data(), static_cast<std::streamsize>(nbytes));
+  if (static_cast<size_t>(in.gcount()) != nbytes) throw std::runtime_error(where + "truncated");
+  from_archive(me_, decode_archive(bytes.data(), bytes.size(), opt_.checkpoint.string()));
+  return true;
+}
+
+RunCounters EvolverRun::run(const AfterBatch& after_batch, const std::function<bool()>& stop) {
+  using clock = std::chrono::steady_clock;
+  const auto t0 = clock::now();
+  const double wall0 = c_.wall_s;
+  auto last_checkpoint = t0;
+  const int B = me_.settings().batch;
+  std::vector<float> genomes;
+  std::vector<Evaluation> evals(B);
+  auto spent = [&] {
+    if (opt_.budget_evals > 0 && c_.evaluations >= opt_.budget_evals) return true;
+    if (opt_.budget_s > 0 && c_.wall_s >= opt_.budget_s) return true;
+    return opt_.budget_evals <= 0 && opt_.budget_s <= 0;  // no budget: nothing to do
+  };
+  while (!spent() && !(stop && stop())) {
+    me_.make_batch(opt_.seed, c_.generation, genomes);
+    eval_.evaluate(genomes, evals);
+    const int changed = me_.insert(genomes, evals);
+    ++c_.generation;
+    c_.evaluations += B;
+    for (const auto& e : evals) {
+      c_.steps += e.steps;
+      c_.invalid += e.valid ? 0 : 1;
+    }
+    const auto now = clock::now();
+    c_.wall_s = wall0 + std::chrono::duration<double>(now - t0).count();
+    if (c_.full_coverage_s < 0 && me_.coverage() == me_.settings().num_cells) {
+      c_.full_coverage_s = c_.wall_s;
+      c_.full_coverage_evaluations = c_.evaluations;
+    }
+    if (after_batch) after_batch(c_, changed);
+    if (!opt_.checkpoint.empty() && std::chrono::duration<double>(now - last_checkpoint).count() >=
+                                        opt_.checkpoint_interval_s) {
+      save_checkpoint();
+      last_checkpoint = now;
+    }
+  }
+  save_checkpoint();
+  return c_;
+}
+
+}  // namespace evoloco

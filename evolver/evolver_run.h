@@ -1,0 +1,57 @@
+#pragma once
+// The MAP-Elites loop with its budget and checkpoints: make a batch, evaluate it, insert it,
+// report. A run is fixed by its seed: the batch of generation g depends only on (seed, g, the
+// archive), and evaluation results are written by index, so the thread count and an
+// interruption (checkpoint + resume) do not change the archive.
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <string>
+
+#include "evolver/map_elites.h"
+
+namespace evoloco {
+
+struct RunCounters {
+  int64_t generation = 0;       // batches done
+  int64_t evaluations = 0;      // episodes evaluated
+  int64_t steps = 0;            // SRBD steps simulated
+  int64_t invalid = 0;          // episodes with a non-finite state
+  double wall_s = 0;            // s, evolver time (continues over resumes)
+  double full_coverage_s = -1;  // s, when all cells were first filled
+  int64_t full_coverage_evaluations = -1;
+};
+
+struct RunOptions {
+  uint64_t seed = 1;
+  double budget_s = 0;               // <= 0: no wall-time budget
+  int64_t budget_evals = 0;          // <= 0: no evaluation budget (whole batches, may overshoot)
+  std::filesystem::path checkpoint;  // "" : none
+  double checkpoint_interval_s = 10;
+  bool resume = false;      // continue from `checkpoint` when it exists
+  std::string config_text;  // recorded; a resume with other settings is refused
+};
+
+class EvolverRun {
+ public:
+  EvolverRun(MapElites& me, BatchEvaluator& evaluator, const RunOptions& options);
+
+  // Called after every batch with the counters and the number of cells that changed.
+  using AfterBatch = std::function<void(const RunCounters&, int changed)>;
+  // Runs until a budget is spent (or stop() returns true); writes a final checkpoint.
+  RunCounters run(const AfterBatch& after_batch = {}, const std::function<bool()>& stop = {});
+  const RunCounters& counters() const { return c_; }
+  bool resumed() const { return resumed_; }
+
+ private:
+  void save_checkpoint() const;
+  bool load_checkpoint();
+
+  MapElites& me_;
+  BatchEvaluator& eval_;
+  RunOptions opt_;
+  RunCounters c_;
+  bool resumed_ = false;
+};
+
+}  // namespace evoloco

@@ -1,0 +1,169 @@
+#include "evolver/map_elites.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "core/archive/archive_file.h"
+#include "evolver/rng.h"
+
+namespace evoloco {
+
+MapElites::MapElites(const MapElitesSettings& settings, int num_params)
+    : s_(settings), num_params_(num_params), cells_(settings.num_cells) {
+  if (s_.num_cells < 1 || s_.batch < 1 || num_params < 1) {
+    throw std::invalid_argument("MAP-Elites: cells, batch and parameters must be >= 1");
+  }
+  if (!(s_.lo < s_.hi) || !(s_.init_lo <= s_.init_hi)) {
+    throw std::invalid_argument("MAP-Elites: bounds must satisfy lo < hi, init_lo <= init_hi");
+  }
+}
+
+void MapElites::make_batch(uint64_t seed, int64_t generation, std::vector<float>& genomes) const {
+  const size_t P = num_params_;
+  genomes.resize(static_cast<size_t>(s_.batch) * P);
+  std::vector<int> filled;
+  for (int c = 0; c < s_.num_cells; ++c) {
+    if (cells_[c].filled) filled.push_back(c);
+  }
+  const bool random =
+      static_cast<double>(filled.size()) < s_.random_fraction * s_.num_cells || filled.empty();
+  for (int i = 0; i < s_.batch; ++i) {
+    Rng rng = Rng::stream(seed, static_cast<uint64_t>(generation), static_cast<uint64_t>(i));
+    float* g = genomes.data() + i * P;
+    if (random) {
+      for (size_t k = 0; k < P; ++k) g[k] = static_cast<float>(rng.uniform(s_.init_lo, s_.init_hi));
+      continue;
+    }
+    const auto& x = cells_[filled[rng.below(filled.size())]].params;
+    const auto& y = cells_[filled[rng.below(filled.size())]].params;
+    const double line = s_.sigma_line * rng.normal();
+    for (size_t k = 0; k < P; ++k) {
+      const double v = x[k] + s_.sigma_iso * rng.normal() + line * (y[k] - x[k]);
+      g[k] = std::clamp(static_cast<float>(v), s_.lo, s_.hi);
+    }
+  }
+}
+
+int MapElites::insert(std::span<const float> genomes, std::span<const Evaluation> evals) {
+  const size_t P = num_params_;
+  int changed = 0;
+  for (size_t i = 0; i < evals.size(); ++i) {
+    const Evaluation& e = evals[i];
+    if (!e.valid || !std::isfinite(e.fitness)) continue;
+    if (e.cell < 0 || e.cell >= s_.num_cells) continue;
+    Elite& c = cells_[e.cell];
+    if (c.filled && !(e.fitness > c.fitness)) continue;
+    c.filled = true;
+    c.fitness = e.fitness;
+    c.heading = e.heading;
+    c.final_x = e.final_x;
+    c.final_y = e.final_y;
+    c.final_yaw = e.final_yaw;
+    c.params.assign(genomes.begin() + i * P, genomes.begin() + (i + 1) * P);
+    ++changed;
+  }
+  return changed;
+}
+
+int MapElites::coverage() const {
+  return static_cast<int>(
+      std::count_if(cells_.begin(), cells_.end(), [](auto& c) { return c.filled; }));
+}
+
+double MapElites::qd_score() const {
+  double q = 0;
+  for (const auto& c : cells_) {
+    if (c.filled) q += std::max(0.0, c.fitness - s_.fitness_offset);
+  }
+  return q;
+}
+
+double MapElites::best_fitness() const {
+  double b = -std::numeric_limits<double>::infinity();
+  for (const auto& c : cells_) {
+    if (c.filled) b = std::max(b, c.fitness);
+  }
+  return b;
+}
+
+double MapElites::best_distance() const {
+  double b = 0;
+  for (const auto& c : cells_) {
+    if (c.filled) b = std::max(b, std::hypot(c.final_x, c.final_y));
+  }
+  return b;
+}
+
+double MapElites::median_distance() const {
+  std::vector<double> d;
+  for (const auto& c : cells_) {
+    if (c.filled) d.push_back(std::hypot(c.final_x, c.final_y));
+  }
+  if (d.empty()) return 0;
+  std::sort(d.begin(), d.end());
+  const size_t n = d.size();
+  return n % 2 ? d[n / 2] : 0.5 * (d[n / 2 - 1] + d[n / 2]);
+}
+
+archive_t to_archive(const MapElites& me, const ArchiveInfo& info, int64_t utime, int64_t seq) {
+  archive_t a;
+  a.utime = utime;
+  a.seq = seq;
+  a.robot = info.robot;
+  a.gait = info.gait;
+  a.num_inputs = info.num_inputs;
+  a.num_hidden = info.num_hidden;
+  a.num_outputs = info.num_outputs;
+  a.activation = info.activation;
+  a.seed = info.seed;
+  a.evaluations = info.evaluations;
+  a.steps = info.steps;
+  a.wall_s = info.wall_s;
+  a.config_text = info.config_text;
+  a.num_cells = me.settings().num_cells;
+  a.cells.resize(a.num_cells);
+  for (int i = 0; i < a.num_cells; ++i) {
+    const Elite& e = me.cells()[i];
+    archive_cell_t& c = a.cells[i];
+    c.filled = e.filled;
+    c.fitness = e.fitness;
+    c.heading_rad = e.heading;
+    c.final_x = e.final_x;
+    c.final_y = e.final_y;
+    c.final_yaw = e.final_yaw;
+    c.num_params = e.filled ? static_cast<int>(e.params.size()) : 0;
+    if (e.filled) c.params = e.params;
+  }
+  set_archive_id(a);
+  return a;
+}
+
+void from_archive(MapElites& me, const archive_t& a) {
+  if (a.num_cells != me.settings().num_cells) {
+    throw std::invalid_argument("MAP-Elites: archive has " + std::to_string(a.num_cells) +
+                                " cells, the run " + std::to_string(me.settings().num_cells));
+  }
+  auto& cells = me.mutable_cells();
+  for (int i = 0; i < a.num_cells; ++i) {
+    const archive_cell_t& c = a.cells[i];
+    Elite& e = cells[i];
+    e = Elite{};
+    if (!c.filled) continue;
+    if (c.num_params != me.num_params()) {
+      throw std::invalid_argument("MAP-Elites: archive cell " + std::to_string(i) + " has " +
+                                  std::to_string(c.num_params) + " parameters, the run " +
+                                  std::to_string(me.num_params()));
+    }
+    e.filled = true;
+    e.fitness = c.fitness;
+    e.heading = c.heading_rad;
+    e.final_x = c.final_x;
+    e.final_y = c.final_y;
+    e.final_yaw = c.final_yaw;
+    e.params = c.params;
+  }
+}
+
+}  // namespace evoloco

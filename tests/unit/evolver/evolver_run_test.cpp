@@ -1,0 +1,107 @@
+// A run is fixed by its seed: the same archive for 1 or 2 threads, and a run interrupted and
+// resumed from its checkpoint ends with the same archive as an uninterrupted one.
+#include "evolver/evolver_run.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "core/archive/archive_file.h"
+#include "core/srbd/srbd_config.h"
+#include "evolver/scalar_evaluator.h"
+#include "tests/support/subprocess.h"
+
+namespace evoloco {
+namespace {
+
+SrbdSetup short_setup() {
+  SrbdSetup s;
+  s.robot_file = resolve_project_path("config/robots/anymal.ini").string();
+  s.gait = Gait::trot();
+  s.mapping = {0.5, 0.3, 300, 50, 20, 25, 10};
+  s.rules.steps = 150;  // short episodes keep the test fast
+  s.rules.on_fall = ViolationRule::terminate;
+  return s;
+}
+
+MapElitesSettings small_settings() {
+  MapElitesSettings m;
+  m.num_cells = 36;
+  m.batch = 64;
+  return m;
+}
+
+archive_t run_to_end(const SrbdWorld& world, int threads, int64_t budget_evals,
+                     const std::filesystem::path& checkpoint = {}, bool resume = false,
+                     RunCounters* counters = nullptr) {
+  MapElites me(small_settings(), world.runner().shape().num_params());
+  ScalarEvaluator ev(world, me.settings().num_cells, threads);
+  RunOptions o;
+  o.seed = 42;
+  o.budget_evals = budget_evals;
+  o.checkpoint = checkpoint;
+  o.resume = resume;
+  o.config_text = "test";
+  EvolverRun run(me, ev, o);
+  const RunCounters c = run.run();
+  if (counters) *counters = c;
+  ArchiveInfo info;
+  info.gait = "trot";
+  info.num_inputs = 26;
+  info.num_hidden = 5;
+  info.num_outputs = 12;
+  info.evaluations = c.evaluations;
+  info.steps = c.steps;
+  return to_archive(me, info, 0, 0);
+}
+
+TEST(EvolverRun, SameArchiveForOneOrTwoThreads) {
+  const SrbdWorld world(short_setup());
+  RunCounters c1, c2;
+  const archive_t a1 = run_to_end(world, 1, 640, {}, false, &c1);
+  const archive_t a2 = run_to_end(world, 2, 640, {}, false, &c2);
+  EXPECT_EQ(c1.evaluations, 640);
+  EXPECT_GT(a1.cells.size(), 0u);
+  int filled = 0;
+  for (const auto& c : a1.cells) filled += c.filled ? 1 : 0;
+  EXPECT_GT(filled, 5);
+  EXPECT_EQ(a1.archive_id, a2.archive_id);
+  EXPECT_EQ(c1.steps, c2.steps);
+  EXPECT_EQ(encode_archive(a1), encode_archive(a2));
+}
+
+TEST(EvolverRun, ResumeEqualsUninterrupted) {
+  const SrbdWorld world(short_setup());
+  testing::ScratchDir dir("evolver_resume");
+  const auto ckpt = dir.path() / "checkpoint.bin";
+  const archive_t whole = run_to_end(world, 2, 1024);
+  RunCounters first, second;
+  const archive_t half = run_to_end(world, 2, 512, ckpt, true, &first);
+  EXPECT_EQ(first.evaluations, 512);
+  ASSERT_TRUE(std::filesystem::exists(ckpt));
+  EXPECT_NE(half.archive_id, whole.archive_id);
+  const archive_t resumed = run_to_end(world, 1, 1024, ckpt, true, &second);
+  EXPECT_EQ(second.evaluations, 1024);
+  EXPECT_EQ(second.generation, 16);
+  EXPECT_EQ(resumed.archive_id, whole.archive_id);
+  EXPECT_EQ(encode_archive(resumed), encode_archive(whole));
+}
+
+TEST(EvolverRun, RefusesACheckpointOfAnotherSeed) {
+  const SrbdWorld world(short_setup());
+  testing::ScratchDir dir("evolver_resume_seed");
+  const auto ckpt = dir.path() / "checkpoint.bin";
+  run_to_end(world, 1, 64, ckpt, true);
+  MapElites me(small_settings(), world.runner().shape().num_params());
+  ScalarEvaluator ev(world, 36, 1);
+  RunOptions o;
+  o.seed = 43;
+  o.budget_evals = 128;
+  o.checkpoint = ckpt;
+  o.resume = true;
+  o.config_text = "test";
+  EXPECT_THROW(EvolverRun(me, ev, o), std::runtime_error);
+}
+
+}  // namespace
+}  // namespace evoloco
