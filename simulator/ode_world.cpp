@@ -315,6 +315,10 @@ void OdeWorld::reset(const Eigen::Isometry3d& base_pose_world, const Eigen::Vect
     f.force_world.setZero();
   }
   trunk_contact_ = false;
+  // dWorldQuickStep reorders constraints with ODE's process-wide random generator: reseed it so
+  // that a run from a reset is repeatable (one quick-step world per process; dWorldStep, the
+  // default, draws no random numbers and is repeatable on any thread).
+  if (params_.stepper == Stepper::kQuickStep) dRandSetSeed(0);
   // The clock keeps running: time never goes backwards in the states.
 }
 

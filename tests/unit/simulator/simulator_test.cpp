@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <limits>
+#include <thread>
 #include <vector>
 
 #include "tests/support/subprocess.h"
@@ -157,29 +158,50 @@ TEST(Simulator, PushIsFlaggedForItsDuration) {
   EXPECT_FALSE(sim.state().flags & robot_state_t::FLAG_PUSHING);
 }
 
+// Encoded states of a run with varying commands and a push.
+std::vector<std::vector<uint8_t>> scripted_run(const RobotModel& robot, Stepper stepper,
+                                               int steps) {
+  SimulatorParams params;
+  params.world.stepper = stepper;
+  Simulator sim(robot, params);
+  Stander stander(robot);
+  std::vector<std::vector<uint8_t>> states;
+  for (int k = 0; k < steps; ++k) {
+    for (int i = 0; i < robot.num_joints(); ++i) {
+      stander.cmd.q_des[i] = robot.nominal_q()[i] + 0.2 * std::sin(0.01 * k + i);
+    }
+    if (k == 300) sim.push({40, 20, 0}, 0.1);
+    stander.run(sim, 1);
+    robot_state_t s = sim.state();
+    std::vector<uint8_t> bytes(s.getEncodedSize());
+    s.encode(bytes.data(), 0, static_cast<int>(bytes.size()));
+    states.push_back(std::move(bytes));
+  }
+  return states;
+}
+
 TEST(Simulator, SameCommandsGiveIdenticalStates) {
   const RobotModel robot = anymal();
-  const auto run = [&] {
-    Simulator sim(robot, SimulatorParams{});
-    Stander stander(robot);
-    std::vector<std::vector<uint8_t>> states;
-    for (int k = 0; k < 1500; ++k) {
-      for (int i = 0; i < robot.num_joints(); ++i) {
-        stander.cmd.q_des[i] = robot.nominal_q()[i] + 0.2 * std::sin(0.01 * k + i);
-      }
-      if (k == 300) sim.push({40, 20, 0}, 0.1);
-      stander.run(sim, 1);
-      robot_state_t s = sim.state();
-      std::vector<uint8_t> bytes(s.getEncodedSize());
-      s.encode(bytes.data(), 0, static_cast<int>(bytes.size()));
-      states.push_back(std::move(bytes));
+  for (const Stepper stepper : {Stepper::kStep, Stepper::kQuickStep}) {
+    const auto a = scripted_run(robot, stepper, 1500);
+    const auto b = scripted_run(robot, stepper, 1500);
+    ASSERT_EQ(a.size(), b.size());
+    for (size_t k = 0; k < a.size(); ++k) {
+      ASSERT_EQ(a[k], b[k]) << "state " << k << " stepper " << to_string(stepper);
     }
-    return states;
-  };
-  const auto a = run();
-  const auto b = run();
-  ASSERT_EQ(a.size(), b.size());
-  for (size_t k = 0; k < a.size(); ++k) ASSERT_EQ(a[k], b[k]) << "state " << k;
+  }
+}
+
+TEST(Simulator, WorldsOnTwoThreadsGiveTheStatesOfOneThread) {
+  const RobotModel robot = anymal();
+  const auto reference = scripted_run(robot, Stepper::kStep, 800);
+  std::vector<std::vector<uint8_t>> on_thread[2];
+  std::thread t0([&] { on_thread[0] = scripted_run(robot, Stepper::kStep, 800); });
+  std::thread t1([&] { on_thread[1] = scripted_run(robot, Stepper::kStep, 800); });
+  t0.join();
+  t1.join();
+  EXPECT_EQ(on_thread[0], reference);
+  EXPECT_EQ(on_thread[1], reference);
 }
 
 TEST(Simulator, WatchdogTripsBetween20And25MsAfterTheLastCommand) {
