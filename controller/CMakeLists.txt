@@ -6,3 +6,6 @@ target_include_directories(controller PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(controller PUBLIC core)
 
 add_subdirectory(tracking)
+
+add_executable(evoloco-controller main.cpp)
+target_link_libraries(evoloco-controller PRIVATE controller)

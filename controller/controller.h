@@ -64,6 +64,7 @@ class Controller {
   // The loop saw no fresh state for too long: damping and a latched fault.
   const joint_command_t& tick_stale(const std::string& why);
 
+  const ControllerParams& params() const { return params_; }
   int8_t mode() const { return status_.mode; }
   int active_cell() const { return status_.active_cell; }
   const joint_command_t& command() const { return command_; }

@@ -57,15 +57,27 @@ void SrbdReference::srbd_step(const MeasuredBase* measured) {
   prev_ = next_;
   ++k_;
   if (closed_loop_ && measured && k_ > 0) {
-    // The measured trunk, as the COM state in the SRBD frame.
-    const Eigen::Matrix3d R_srbd = anchor_R_.transpose() * measured->rot_world;
+    // Re-synchronise the horizontal motion with the measured robot: COM x, y and their
+    // velocities, and the yaw (rotation about world z) with its rate. Height, roll and pitch
+    // stay the SRBD's own: feeding back the robot's sag under joint compliance closes a loop
+    // the policy never saw (the reference follows the sag, the robot follows the reference).
+    const Eigen::Matrix3d R_meas_srbd = anchor_R_.transpose() * measured->rot_world;
     const Eigen::Vector3d com_offset_world = measured->rot_world * com_body_;
     const Eigen::Vector3d omega_world = measured->rot_world * measured->angvel_body;
-    prev_.R_world_body = R_srbd;
-    prev_.p_world = anchor_R_.transpose() * (measured->pos_world + com_offset_world - anchor_p_);
-    prev_.v_world =
+    const Eigen::Vector3d p_meas =
+        anchor_R_.transpose() * (measured->pos_world + com_offset_world - anchor_p_);
+    const Eigen::Vector3d v_meas =
         anchor_R_.transpose() * (measured->linvel_world + omega_world.cross(com_offset_world));
-    prev_.omega_body = measured->angvel_body;
+    prev_.p_world.head<2>() = p_meas.head<2>();
+    prev_.v_world.head<2>() = v_meas.head<2>();
+    const double yaw_meas = std::atan2(R_meas_srbd(1, 0), R_meas_srbd(0, 0));
+    const double yaw_srbd = std::atan2(prev_.R_world_body(1, 0), prev_.R_world_body(0, 0));
+    prev_.R_world_body =
+        Eigen::AngleAxisd(yaw_meas - yaw_srbd, Eigen::Vector3d::UnitZ()).matrix() * prev_.R_world_body;
+    const Eigen::Vector3d omega_srbd_world = prev_.R_world_body * prev_.omega_body;
+    const Eigen::Vector3d omega_mix(omega_srbd_world.x(), omega_srbd_world.y(),
+                                    (anchor_R_.transpose() * omega_world).z());
+    prev_.omega_body = prev_.R_world_body.transpose() * omega_mix;
   }
   if (!valid_) return;  // hold the last valid state
   next_ = prev_;

@@ -9,8 +9,9 @@
 // the robot use): trunk = COM - R com_body. Everything is expressed in the robot's world via an
 // anchor (x, y, yaw) fixed when the walk starts, so a walk can start wherever the robot stands.
 //
-// Closed loop (beyond the paper): before each SRBD step the body state is replaced by the
-// measured one, so the policy reacts to what the robot really does.
+// Closed loop (beyond the paper): before each SRBD step the horizontal part of the body state
+// (COM x, y, their velocities, yaw and yaw rate) is replaced by the measured one, so the policy
+// reacts to where the robot really is and the footholds are planned from it.
 #include <algorithm>
 #include <span>
 #include <vector>

@@ -83,7 +83,7 @@ bool Config::parse(int argc, const char* const argv[]) {
     cmdline = po::command_line_parser(argc, argv).options(all).style(style).run();
     po::store(cmdline, vm_);  // first store wins: the command line beats the file
   } catch (const po::error& e) {
-    throw ConfigError(program_ + ": on the command line: " + e.what() + " (see --help)");
+    throw ConfigError(std::string("on the command line: ") + e.what() + " (see --help)");
   }
   for (const auto& opt : cmdline.options) origins_[opt.string_key] = "command line";
 
@@ -99,7 +99,7 @@ bool Config::parse(int argc, const char* const argv[]) {
     config_file_ = vm_.count("config") ? fs::path(file) : resolve_project_path(file);
     std::ifstream in(config_file_);
     if (!in) {
-      throw ConfigError(program_ + ": config file '" + config_file_.string() +
+      throw ConfigError(std::string("config file '") + config_file_.string() +
                         "' cannot be read (missing or no permission)");
     }
     po::parsed_options parsed(&options_);
@@ -109,7 +109,7 @@ bool Config::parse(int argc, const char* const argv[]) {
       std::string key;
       if (auto* u = dynamic_cast<const po::unknown_option*>(&e)) key = u->get_option_name();
       const int line = key.empty() ? 0 : find_line(config_file_, key);
-      throw ConfigError(program_ + ": in " + config_file_.string() +
+      throw ConfigError(std::string("in ") + config_file_.string() +
                         (line ? ":" + std::to_string(line) : "") + ": " + e.what());
     }
     for (const auto& opt : parsed.options) {
@@ -128,13 +128,13 @@ bool Config::parse(int argc, const char* const argv[]) {
           break;
         }
       }
-      throw ConfigError(program_ + ": in " + where + ": " + e.what());
+      throw ConfigError(std::string("in ") + where + ": " + e.what());
     }
   }
   try {
     po::notify(vm_);
   } catch (const po::error& e) {
-    throw ConfigError(program_ + ": " + e.what() +
+    throw ConfigError(std::string(e.what()) +
                       (config_file_.empty() ? "" : " (config " + config_file_.string() + ")"));
   }
   return true;
@@ -153,7 +153,7 @@ void Config::parse_ini_text(const std::string& text, const std::string& source,
                   .run();
     po::store(cmdline, vm_);
   } catch (const po::error& e) {
-    throw ConfigError(program_ + ": override for " + source + ": " + e.what());
+    throw ConfigError(std::string("override for ") + source + ": " + e.what());
   }
   for (const auto& opt : cmdline.options) origins_[opt.string_key] = "override";
   std::istringstream in(text);
@@ -165,7 +165,7 @@ void Config::parse_ini_text(const std::string& text, const std::string& source,
     po::store(parsed, vm_);
     po::notify(vm_);
   } catch (const po::error& e) {
-    throw ConfigError(program_ + ": in " + source + ": " + e.what());
+    throw ConfigError(std::string("in ") + source + ": " + e.what());
   }
 }
 
@@ -181,7 +181,7 @@ std::string Config::value_text(const std::string& key) const {
 }
 
 void Config::fail(const std::string& key, const std::string& message) const {
-  throw ConfigError(program_ + ": option '" + key + "' = '" + value_text(key) + "' (" +
+  throw ConfigError(std::string("option '") + key + "' = '" + value_text(key) + "' (" +
                     origin(key) + ") " + message);
 }
 

@@ -77,7 +77,7 @@ class Config {
   // The value as text, for messages.
   std::string value_text(const std::string& key) const;
 
-  // Throws ConfigError "PROGRAM: option 'key' = 'value' (origin) MESSAGE".
+  // Throws ConfigError "option 'key' = 'value' (origin) MESSAGE" (run_main adds the program).
   [[noreturn]] void fail(const std::string& key, const std::string& message) const;
 
   // The effective configuration as INI text (recorded in archives and logs).

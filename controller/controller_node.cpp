@@ -1,0 +1,174 @@
+#include "controller/controller_node.h"
+
+#include <algorithm>
+#include <cstdio>
+
+#include "core/archive/archive_file.h"
+#include "core/timing/rate_loop.h"
+
+namespace evoloco {
+
+namespace {
+constexpr size_t kWindow = 1000;  // ticks per timing window
+}
+
+ControllerNode::ControllerNode(Controller& controller, LcmBus& bus,
+                               const ControllerNodeOptions& options)
+    : controller_(controller), bus_(bus), options_(options) {
+  buffer_.resize(1 << 16);
+  period_us_.assign(kWindow, 0);
+  compute_us_.assign(kWindow, 0);
+  subs_.push_back(bus_.subscribe_raw("ROBOT_STATE", [this](const lcm::ReceiveBuffer& rb) { on_state(rb); }));
+  subs_.back().set_queue_capacity(5);  // only the newest state matters
+  subs_.push_back(bus_.subscribe<policy_select_t>(
+      "POLICY_SELECT", [this](const policy_select_t& m, int64_t) { on_select(m); }));
+  subs_.push_back(bus_.subscribe_raw("EVOLOCO_ARCHIVE", [this](const lcm::ReceiveBuffer& rb) { on_archive(rb); }));
+  subs_.back().set_queue_capacity(2);
+}
+
+void ControllerNode::on_state(const lcm::ReceiveBuffer& rb) {
+  if (state_.decode(rb.data, 0, rb.data_size) < 0) {
+    std::fprintf(stderr, "evoloco-controller: undecodable ROBOT_STATE (%u bytes) dropped\n",
+                 rb.data_size);
+    return;
+  }
+  have_state_ = fresh_state_ = true;
+  state_recv_ns_ = monotonic_ns();
+}
+
+void ControllerNode::on_select(const policy_select_t& msg) {
+  if (!controller_.request(msg)) {
+    std::fprintf(stderr, "evoloco-controller: %s\n", controller_.status().fault_text.c_str());
+  }
+  publish_status(wall_utime());
+}
+
+void ControllerNode::on_archive(const lcm::ReceiveBuffer& rb) {
+  try {
+    const archive_t a = decode_archive(rb.data, rb.data_size, "EVOLOCO_ARCHIVE message");
+    if (controller_.archive() && controller_.archive()->archive_id == a.archive_id) return;
+    controller_.set_archive(a);
+    std::fprintf(stderr, "evoloco-controller: archive %s from the bus (%s)\n",
+                 a.archive_id.c_str(), a.gait.c_str());
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "evoloco-controller: archive from the bus ignored: %s\n", e.what());
+  }
+}
+
+template <class Msg>
+void ControllerNode::publish(const char* channel, const Msg& msg) {
+  const int size = msg.getEncodedSize();
+  if (static_cast<size_t>(size) > buffer_.size()) buffer_.resize(size);  // first big one only
+  msg.encode(buffer_.data(), 0, size);
+  bus_.publish_raw(channel, buffer_.data(), size);
+}
+
+void ControllerNode::record_timing(int64_t period_ns, int64_t compute_ns) {
+  period_us_[window_n_ % kWindow] = period_ns * 1e-3;
+  compute_us_[window_n_ % kWindow] = compute_ns * 1e-3;
+  ++window_n_;
+}
+
+void ControllerNode::publish_status(int64_t now_us) {
+  controller_status_t& s = controller_.status();
+  s.utime = now_us;
+  ++s.seq;
+  const size_t n = std::min(window_n_, kWindow);
+  if (n > 0) {
+    double psum = 0, pmax = 0, csum = 0, cmax = 0;
+    for (size_t i = 0; i < n; ++i) {
+      psum += period_us_[i];
+      pmax = std::max(pmax, period_us_[i]);
+      csum += compute_us_[i];
+      cmax = std::max(cmax, compute_us_[i]);
+    }
+    s.period_mean_us = psum / n;
+    s.period_max_us = pmax;
+    s.compute_mean_us = csum / n;
+    s.compute_max_us = cmax;
+    // p99 of |period - nominal|: a partial sort of a copy (status rate, not the control rate).
+    std::vector<double> jitter(period_us_.begin(), period_us_.begin() + n);
+    const double nominal = psum / n;
+    for (double& j : jitter) j = std::abs(j - nominal);
+    const size_t k = static_cast<size_t>(0.99 * (n - 1));
+    std::nth_element(jitter.begin(), jitter.begin() + k, jitter.end());
+    s.jitter_p99_us = jitter[k];
+  }
+  s.ticks = ticks_;
+  s.overruns = overruns_;
+  s.state_age_ms = state_age_ms_;
+  publish("CONTROLLER_STATUS", s);
+}
+
+int ControllerNode::run(const volatile std::sig_atomic_t& stop) {
+  const int64_t timeout_ns = static_cast<int64_t>(options_.state_timeout_s * 1e9);
+  const int64_t status_ns = static_cast<int64_t>(1e9 / options_.status_rate_hz);
+  const int64_t start_ns = monotonic_ns();
+  int64_t last_tick_ns = start_ns;
+  int64_t last_state_ns = start_ns;
+  RateLoop loop(controller_.params().dt_s);
+  while (!stop) {
+    const int64_t now0 = monotonic_ns();
+    if (options_.duration_s > 0 && now0 - start_ns > options_.duration_s * 1e9) break;
+    bool tick_now = false;
+    if (options_.mode == ControllerNodeOptions::Mode::kLockstep) {
+      // Wait for a state; the timeout keeps status and stale detection alive.
+      bus_.handle_timeout_ms(static_cast<int>(std::max<int64_t>(1, timeout_ns / 1'000'000)));
+      while (bus_.handle_timeout_ms(0) > 0) {
+      }
+      tick_now = fresh_state_;
+      if (!tick_now && monotonic_ns() - last_state_ns > timeout_ns) {
+        controller_.tick_stale("no robot state for " +
+                               std::to_string((monotonic_ns() - last_state_ns) / 1'000'000) + " ms");
+        publish_command();
+      }
+    } else {
+      while (bus_.handle_timeout_ms(0) > 0) {  // drain everything that arrived
+      }
+      tick_now = true;
+    }
+    if (fresh_state_) last_state_ns = state_recv_ns_;
+    if (tick_now) {
+      const int64_t t0 = monotonic_ns();
+      if (!have_state_) {
+        // Nothing to answer yet.
+      } else if (t0 - last_state_ns > timeout_ns) {
+        controller_.tick_stale("no robot state for " + std::to_string((t0 - last_state_ns) / 1'000'000) +
+                               " ms");
+        publish_command();
+      } else {
+        controller_.tick(state_);
+        publish_command();
+      }
+      fresh_state_ = false;
+      const int64_t t1 = monotonic_ns();
+      state_age_ms_ = (t1 - last_state_ns) * 1e-6;
+      record_timing(t0 - last_tick_ns, t1 - t0);
+      last_tick_ns = t0;
+      ++ticks_;
+      if (options_.reference_every > 0 && ticks_ % options_.reference_every == 0 &&
+          controller_.mode() == controller_status_t::MODE_WALK) {
+        publish("SRBD_REFERENCE", controller_.reference_message());
+      }
+    }
+    const int64_t now = monotonic_ns();
+    if (controller_.mode() != last_mode_ || now - last_status_ns_ > status_ns) {
+      last_mode_ = controller_.mode();
+      last_status_ns_ = now;
+      publish_status(wall_utime());
+    }
+    if (options_.mode == ControllerNodeOptions::Mode::kRealTime) {
+      overruns_ += loop.wait();
+    }
+  }
+  publish_status(wall_utime());
+  return 0;
+}
+
+void ControllerNode::publish_command() {
+  command_ = controller_.command();  // same sizes every tick: no allocation
+  command_.utime = wall_utime();
+  publish("ROBOT_COMMAND", command_);
+}
+
+}  // namespace evoloco
