@@ -83,11 +83,11 @@ int main(int argc, char** argv) {
                "Times the ODE robot standing under joint PD with both ODE steppers.",
                "config/simulator.ini");
     add_simulator_options(cfg.options());
-    cfg.options().add_options()("bench.seconds", po::value<double>()->default_value(10.0),
+    cfg.options().add_options()("bench.seconds", po::value<double>()->default_value(10.0, "10.0"),
                                 "s of simulated time per stepper")(
         "bench.repeats", po::value<int>()->default_value(3), "runs per stepper (best is kept)")(
-        "bench.kp", po::value<double>()->default_value(200.0), "N m/rad")(
-        "bench.kd", po::value<double>()->default_value(4.0), "N m s/rad")(
+        "bench.kp", po::value<double>()->default_value(200.0, "200.0"), "N m/rad")(
+        "bench.kd", po::value<double>()->default_value(4.0, "4.0"), "N m s/rad")(
         "bench.srbd_episodes", po::value<int>()->default_value(2000),
         "SRBD episodes timed for the comparison (0: skip)")(
         "bench.seed", po::value<unsigned>()->default_value(1), "seed of the SRBD policies");

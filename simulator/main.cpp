@@ -33,9 +33,9 @@ int main(int argc, char** argv) {
         "real-time (paced to CLOCK_MONOTONIC) or lockstep (steps when state k is answered)")(
         "sim.publish_every", po::value<int>()->default_value(1),
         "physics steps per published ROBOT_STATE")(
-        "sim.duration", po::value<double>()->default_value(0.0),
+        "sim.duration", po::value<double>()->default_value(0.0, "0.0"),
         "s of simulated time, then exit; 0: run until SIGINT/SIGTERM")(
-        "sim.report_period", po::value<double>()->default_value(5.0),
+        "sim.report_period", po::value<double>()->default_value(5.0, "5.0"),
         "s between status reports on stderr (0: only at exit)")(
         "lockstep.timeout_ms", po::value<int>()->default_value(2000),
         "ms without the command answering the published state")(
@@ -45,9 +45,9 @@ int main(int argc, char** argv) {
         "ms between re-sends of the awaited state")(
         "push.force", po::value<std::string>()->default_value("0 0 0"),
         "N, world frame: scripted push at the trunk COM")(
-        "push.duration", po::value<double>()->default_value(0.0), "s, scripted push duration")(
-        "push.at", po::value<double>()->default_value(-1.0),
-        "s of simulated time of the scripted push; < 0: none")(
+        "push.duration", po::value<double>()->default_value(0.0, "0.0"),
+        "s, scripted push duration")("push.at", po::value<double>()->default_value(-1.0, "-1.0"),
+                                     "s of simulated time of the scripted push; < 0: none")(
         "realtime.fifo_priority", po::value<int>()->default_value(0),
         "SCHED_FIFO priority (1-99) with mlockall; 0: normal scheduling");
     if (!cfg.parse(argc, argv)) return 0;

@@ -8,34 +8,37 @@ void add_simulator_options(po::options_description& options) {
   options.add_options()(
       "robot.file", po::value<std::string>()->default_value("config/robots/anymal.ini"),
       "robot description (INI with robot.urdf, robot.trunk, robot.feet, robot.nominal_q)")(
-      "physics.dt", po::value<double>()->default_value(0.001), "s, physics step")(
+      "physics.dt", po::value<double>()->default_value(0.001, "0.001"), "s, physics step")(
       "physics.stepper", po::value<std::string>()->default_value("step"),
       "step (dWorldStep, exact) or quick (dWorldQuickStep, iterative)")(
       "physics.quick_iterations", po::value<int>()->default_value(20),
-      "iterations of dWorldQuickStep")("physics.gravity", po::value<double>()->default_value(9.81),
-                                       "m/s^2, along -z")(
-      "physics.world_cfm", po::value<double>()->default_value(1e-10), "joint constraint CFM")(
-      "physics.world_erp", po::value<double>()->default_value(0.2), "joint error reduction")(
-      "physics.joint_limits", po::value<bool>()->default_value(true),
-      "hinge stops at the URDF joint limits")("contact.mu", po::value<double>()->default_value(1.0),
-                                              "Coulomb friction coefficient with the ground")(
-      "contact.soft_cfm", po::value<double>()->default_value(1e-5), "contact softness (CFM)")(
-      "contact.soft_erp", po::value<double>()->default_value(0.2), "contact error reduction")(
-      "contact.surface_layer", po::value<double>()->default_value(0.001),
+      "iterations of dWorldQuickStep")(
+      "physics.gravity", po::value<double>()->default_value(9.81, "9.81"), "m/s^2, along -z")(
+      "physics.world_cfm", po::value<double>()->default_value(1e-10, "1e-10"),
+      "joint constraint CFM")("physics.world_erp", po::value<double>()->default_value(0.2, "0.2"),
+                              "joint error reduction")("physics.joint_limits",
+                                                       po::value<bool>()->default_value(true),
+                                                       "hinge stops at the URDF joint limits")(
+      "contact.mu", po::value<double>()->default_value(1.0, "1.0"),
+      "Coulomb friction coefficient with the ground")(
+      "contact.soft_cfm", po::value<double>()->default_value(1e-5, "1e-5"),
+      "contact softness (CFM)")("contact.soft_erp", po::value<double>()->default_value(0.2, "0.2"),
+                                "contact error reduction")(
+      "contact.surface_layer", po::value<double>()->default_value(0.001, "0.001"),
       "m, penetration allowed before correction")("contact.max_correcting_vel",
-                                                  po::value<double>()->default_value(1.0),
+                                                  po::value<double>()->default_value(1.0, "1.0"),
                                                   "m/s, cap on the contact correction velocity")(
       "contact.max_per_pair", po::value<int>()->default_value(4),
       "contact points per pair of shapes")("safety.watchdog_ms",
-                                           po::value<double>()->default_value(20.0),
+                                           po::value<double>()->default_value(20.0, "20.0"),
                                            "ms without an accepted command before damping")(
-      "safety.damping_kd", po::value<double>()->default_value(2.0),
+      "safety.damping_kd", po::value<double>()->default_value(2.0, "2.0"),
       "N m s/rad, damping mode torque = -kd qd")(
       "safety.max_state_age", po::value<int>()->default_value(10),
       "states (physics steps): commands answering an older state are stale")(
-      "safety.fall_tilt_deg", po::value<double>()->default_value(60.0),
+      "safety.fall_tilt_deg", po::value<double>()->default_value(60.0, "60.0"),
       "deg, trunk tilt beyond which the robot is flagged fallen")(
-      "sim.start_clearance", po::value<double>()->default_value(0.0),
+      "sim.start_clearance", po::value<double>()->default_value(0.0, "0.0"),
       "m, feet above the ground at start and at a reset to the nominal stance");
 }
 
