@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cstdio>
 #include <random>
+#include <thread>
 #include <vector>
 
 #include "core/srbd/episode.h"
@@ -90,7 +91,9 @@ int main(int argc, char** argv) {
         "bench.kd", po::value<double>()->default_value(4.0, "4.0"), "N m s/rad")(
         "bench.srbd_episodes", po::value<int>()->default_value(2000),
         "SRBD episodes timed for the comparison (0: skip)")(
-        "bench.seed", po::value<unsigned>()->default_value(1), "seed of the SRBD policies");
+        "bench.seed", po::value<unsigned>()->default_value(1), "seed of the SRBD policies")(
+        "bench.threads", po::value<int>()->default_value(2),
+        "also time this many threads at once, one world / model each (1: skip)");
     // The process's own options may be in the shared INI file: accept and ignore them.
     cfg.options().add_options()("sim.mode", po::value<std::string>(), "")(
         "sim.publish_every", po::value<int>(), "")("sim.duration", po::value<double>(), "")(
@@ -147,6 +150,30 @@ int main(int argc, char** argv) {
           srbd.dt_s, srbd.episodes_per_s, srbd.steps_per_s, srbd_episodes);
       std::printf("  ratio SRBD / full body                %10.0f x\n",
                   srbd.episodes_per_s / full_body_eps);
+    }
+    const int threads = cfg.get_in_range<int>("bench.threads", 1, 256);
+    if (threads > 1 && srbd_episodes > 0) {
+      // Both workloads on `threads` threads at once, each with its own world / model; the
+      // aggregate rate is total work over the group's wall time.
+      const auto timed = [&](auto&& work) {
+        const auto t0 = std::chrono::steady_clock::now();
+        std::vector<std::thread> pool;
+        for (int t = 0; t < threads; ++t) pool.emplace_back(work, t);
+        for (auto& th : pool) th.join();
+        return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      };
+      SimulatorParams chosen = simulator_params(cfg);
+      const double body_s = timed([&](int) { run(robot, chosen, steps, kp, kd); });
+      const int per_thread = std::max(1, srbd_episodes / threads);
+      const double srbd_s = timed([&](int t) {
+        run_srbd(robot, per_thread, cfg.get<unsigned>("bench.seed") + static_cast<unsigned>(t));
+      });
+      const double body_eps = threads * steps / (10.0 / params.world.dt_s) / body_s;
+      const double srbd_eps = static_cast<double>(threads) * per_thread / srbd_s;
+      std::printf("\n10-second episodes per second, %d threads at once\n", threads);
+      std::printf("  full body                              %10.2f episodes/s\n", body_eps);
+      std::printf("  SRBD (scalar reference)                %10.0f episodes/s\n", srbd_eps);
+      std::printf("  ratio SRBD / full body                 %10.0f x\n", srbd_eps / body_eps);
     }
     return 0;
   });

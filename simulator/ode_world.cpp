@@ -84,6 +84,9 @@ OdeWorld::OdeWorld(const RobotModel& robot, const WorldParams& params) : params_
   if (!trunk) fail("has no trunk link '" + robot.trunk_link() + "'");
 
   world_.reset(dWorldCreate());
+  threading_.reset(dThreadingAllocateSelfThreadedImplementation());
+  dWorldSetStepThreadingImplementation(
+      world_.get(), dThreadingImplementationGetFunctions(threading_.get()), threading_.get());
   space_.reset(dHashSpaceCreate(nullptr));
   contacts_.reset(dJointGroupCreate(0));
   dWorldSetGravity(world_.get(), params.gravity_world.x(), params.gravity_world.y(),

@@ -99,6 +99,9 @@ class OdeWorld {
   int contacts_without_feedback() const { return contacts_without_feedback_; }
 
  private:
+  struct ThreadingDeleter {
+    void operator()(dxThreadingImplementation* t) const { dThreadingFreeImplementation(t); }
+  };
   struct WorldDeleter {
     void operator()(dxWorld* w) const { dWorldDestroy(w); }
   };
@@ -146,6 +149,9 @@ class OdeWorld {
   Eigen::Isometry3d body_link_pose(int body) const;  // link frame of a body, world
 
   const WorldParams params_;
+  // ODE's default stepping "threading" object is shared by all worlds and asserts when two
+  // worlds step at once: each world gets its own (declared first: it outlives the world).
+  std::unique_ptr<dxThreadingImplementation, ThreadingDeleter> threading_;
   std::unique_ptr<dxWorld, WorldDeleter> world_;
   std::unique_ptr<dxSpace, SpaceDeleter> space_;
   std::unique_ptr<dxJointGroup, JointGroupDeleter> contacts_;
