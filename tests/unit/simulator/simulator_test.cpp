@@ -192,16 +192,18 @@ TEST(Simulator, SameCommandsGiveIdenticalStates) {
   }
 }
 
-TEST(Simulator, WorldsOnTwoThreadsGiveTheStatesOfOneThread) {
+// ODE's default threading object is shared by all worlds (and asserted when two stepped at
+// once): each world has its own, and worlds on several threads give the states of one.
+TEST(Simulator, WorldsOnSeveralThreadsGiveTheStatesOfOneThread) {
   const RobotModel robot = anymal();
-  const auto reference = scripted_run(robot, Stepper::kStep, 800);
-  std::vector<std::vector<uint8_t>> on_thread[2];
-  std::thread t0([&] { on_thread[0] = scripted_run(robot, Stepper::kStep, 800); });
-  std::thread t1([&] { on_thread[1] = scripted_run(robot, Stepper::kStep, 800); });
-  t0.join();
-  t1.join();
-  EXPECT_EQ(on_thread[0], reference);
-  EXPECT_EQ(on_thread[1], reference);
+  const auto reference = scripted_run(robot, Stepper::kStep, 1500);
+  std::vector<std::vector<std::vector<uint8_t>>> on_thread(3);
+  std::vector<std::thread> pool;
+  for (auto& out : on_thread) {
+    pool.emplace_back([&robot, &out] { out = scripted_run(robot, Stepper::kStep, 1500); });
+  }
+  for (auto& t : pool) t.join();
+  for (const auto& out : on_thread) EXPECT_EQ(out, reference);
 }
 
 TEST(Simulator, WatchdogTripsBetween20And25MsAfterTheLastCommand) {
