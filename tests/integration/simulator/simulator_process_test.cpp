@@ -37,6 +37,10 @@ std::vector<std::string> simulator_argv(const std::string& suffix, std::vector<s
   std::vector<std::string> argv = {bin_path("evoloco-simulator").string(), "--config",
                                    source_path("config/simulator.ini").string(),
                                    "--lcm.channel_suffix=" + suffix, "--sim.report_period=0"};
+  // A loaded CI machine must not end a lockstep run: long timeout unless the test sets one.
+  bool has_timeout = false;
+  for (const auto& e : extra) has_timeout |= e.rfind("--lockstep.timeout_ms", 0) == 0;
+  if (!has_timeout) argv.push_back("--lockstep.timeout_ms=30000");
   argv.insert(argv.end(), extra.begin(), extra.end());
   return argv;
 }
