@@ -21,15 +21,19 @@ Blend smooth(double x) {
           60 * x * (1 - x) * (1 - 2 * x)};
 }
 
-double yaw_of(const Eigen::Matrix3d& R) { return std::atan2(R(1, 0), R(0, 0)); }
-Eigen::Matrix3d rz(double yaw) { return Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).matrix(); }
+double yaw_of(const Eigen::Matrix3d& R) {
+  return std::atan2(R(1, 0), R(0, 0));
+}
+Eigen::Matrix3d rz(double yaw) {
+  return Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).matrix();
+}
 }  // namespace
 
 BasePose base_pose_of(const robot_state_t& s) {
   BasePose b;
   b.pos_world = Eigen::Vector3d(s.base_pos_world[0], s.base_pos_world[1], s.base_pos_world[2]);
-  b.rot_world = Eigen::Quaterniond(s.base_quat_world[0], s.base_quat_world[1],
-                                   s.base_quat_world[2], s.base_quat_world[3])
+  b.rot_world = Eigen::Quaterniond(s.base_quat_world[0], s.base_quat_world[1], s.base_quat_world[2],
+                                   s.base_quat_world[3])
                     .normalized()
                     .toRotationMatrix();
   return b;
@@ -40,11 +44,12 @@ Controller::Controller(const RobotModel& robot, const ControllerParams& params)
       params_(params),
       n_(robot.num_joints()),
       legs_(robot.num_legs()),
-      wbik_(robot, [&] {
-        WbikOptions o = params.wbik;
-        o.dt_s = params.dt_s;
-        return o;
-      }()),
+      wbik_(robot,
+            [&] {
+              WbikOptions o = params.wbik;
+              o.dt_s = params.dt_s;
+              return o;
+            }()),
       impedance_(robot, ImpedanceGains{params.kp, params.kd, params.gravity_compensation,
                                        params.torque_limit_scale}),
       srbd_(robot.srbd_parameters()) {
@@ -85,8 +90,8 @@ void Controller::set_archive(const archive_t& archive) {
   const SrbdSetup setup = srbd_setup(cfg);
   if (setup.num_hidden != archive.num_hidden) {
     throw std::invalid_argument("archive " + archive.archive_id + ": hidden layer " +
-                                std::to_string(archive.num_hidden) + " but its configuration says " +
-                                std::to_string(setup.num_hidden));
+                                std::to_string(archive.num_hidden) +
+                                " but its configuration says " + std::to_string(setup.num_hidden));
   }
   if (status_.mode == controller_status_t::MODE_WALK ||
       status_.mode == controller_status_t::MODE_STOP) {
@@ -96,8 +101,8 @@ void Controller::set_archive(const archive_t& archive) {
   reference_.reset();
   world_ = std::make_unique<SrbdWorld>(setup);
   archive_ = std::make_unique<archive_t>(archive);
-  reference_ = std::make_unique<SrbdReference>(world_->runner(), srbd_.com_body,
-                                               params_.swing_clearance_m);
+  reference_ =
+      std::make_unique<SrbdReference>(world_->runner(), srbd_.com_body, params_.swing_clearance_m);
   status_.archive_id = archive.archive_id;
 }
 
@@ -107,7 +112,8 @@ int Controller::cell_for_heading(double heading_rad) const {
   double best_d = 1e9;
   for (int c = 0; c < archive_->num_cells; ++c) {
     if (!archive_->cells[c].filled) continue;
-    const double d = std::abs(wrap_angle(cell_center_heading(c, archive_->num_cells) - heading_rad));
+    const double d =
+        std::abs(wrap_angle(cell_center_heading(c, archive_->num_cells) - heading_rad));
     if (d < best_d) best_d = d, best = c;
   }
   return best;
@@ -179,22 +185,30 @@ void Controller::fault(int32_t bit, const std::string& text) {
 
 bool Controller::check_safety(const robot_state_t& s) {
   const int8_t m = status_.mode;
-  if (m == controller_status_t::MODE_IDLE || m == controller_status_t::MODE_DAMP) return true;
+  if (m == controller_status_t::MODE_IDLE || m == controller_status_t::MODE_DAMP) {
+    robot_fallen_before_ = (s.flags & robot_state_t::FLAG_FALLEN) != 0;
+    return true;
+  }
   const BasePose b = base_pose_of(s);
   const double tilt = std::acos(std::clamp(b.rot_world(2, 2), -1.0, 1.0));
   if (tilt > params_.max_tilt_rad) {
-    fault(controller_status_t::FAULT_TILT, "trunk tilt " + std::to_string(tilt) + " rad > " +
-                                               std::to_string(params_.max_tilt_rad));
+    fault(controller_status_t::FAULT_TILT,
+          "trunk tilt " + std::to_string(tilt) + " rad > " + std::to_string(params_.max_tilt_rad));
     return false;
   }
   // During stand-up the trunk starts low: check the height only once standing.
   if (m != controller_status_t::MODE_STAND_UP && b.pos_world.z() < params_.min_base_height_m) {
-    fault(controller_status_t::FAULT_LOW_BASE,
-          "trunk height " + std::to_string(b.pos_world.z()) + " m < " +
-              std::to_string(params_.min_base_height_m));
+    fault(controller_status_t::FAULT_LOW_BASE, "trunk height " + std::to_string(b.pos_world.z()) +
+                                                   " m < " +
+                                                   std::to_string(params_.min_base_height_m));
     return false;
   }
-  if (s.flags & robot_state_t::FLAG_FALLEN) {
+  // A robot lying on the ground reports a fall (and may latch it): that is where a stand-up
+  // starts. A fall counts when the flag appears after the stand-up.
+  const bool fallen = (s.flags & robot_state_t::FLAG_FALLEN) != 0;
+  const bool new_fall = fallen && !robot_fallen_before_;
+  robot_fallen_before_ = fallen;
+  if (m != controller_status_t::MODE_STAND_UP && new_fall) {
     fault(controller_status_t::FAULT_ROBOT, "the robot reports a fall");
     return false;
   }
@@ -239,7 +253,7 @@ const joint_command_t& Controller::tick_stale(const std::string& why) {
     command_.tau_ff[j] = command_.kp[j] = command_.qd_des[j] = 0;
     command_.kd[j] = params_.damping_kd;
   }
-  ++command_seq_;
+  command_.seq = command_seq_++;
   return command_;
 }
 
@@ -350,7 +364,8 @@ void Controller::walk_tick(const robot_state_t& s) {
   t.base.rot_world = ref.base_rot_world;
   std::array<Eigen::Vector3d, kMaxWbikLegs> foot_vel{};
   for (int i = 0; i < legs_; ++i) {
-    t.foot_pos_world[i] = ref.foot_pos_world[i] + Eigen::Vector3d(0, 0, robot_.legs()[i].foot_radius);
+    t.foot_pos_world[i] =
+        ref.foot_pos_world[i] + Eigen::Vector3d(0, 0, robot_.legs()[i].foot_radius);
     foot_vel[i] = ref.foot_vel_world[i];
   }
   track(s, t, ref.base_linvel_world, ref.base_angvel_world, foot_vel);
@@ -384,7 +399,8 @@ void Controller::stop_tick(const robot_state_t& s) {
   const double duration = std::max(params_.stop_settle_s, longest_swing + 0.05);
   const Blend b = smooth(mode_time_s_ / duration);
   WbikTargets t;
-  t.base.pos_world = stop_from_.base_pos_world + b.s * (stop_base_goal_.pos_world - stop_from_.base_pos_world);
+  t.base.pos_world =
+      stop_from_.base_pos_world + b.s * (stop_base_goal_.pos_world - stop_from_.base_pos_world);
   t.base.rot_world = stop_from_.base_rot_world *
                      rotation_exp(b.s * rotation_log(stop_from_.base_rot_world.transpose() *
                                                      stop_base_goal_.rot_world));

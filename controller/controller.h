@@ -26,19 +26,19 @@
 namespace evoloco {
 
 struct ControllerParams {
-  std::string robot_file;            // robot description INI (the robot being controlled)
-  double dt_s = 0.001;               // control period
-  Eigen::VectorXd kp, kd;            // impedance gains per joint
+  std::string robot_file;  // robot description INI (the robot being controlled)
+  double dt_s = 0.001;     // control period
+  Eigen::VectorXd kp, kd;  // impedance gains per joint
   bool gravity_compensation = false;
   bool feedforward_acceleration = true;  // M(q) qdd_d in tau_ff
   double torque_limit_scale = 1.0;
-  double stand_up_s = 1.5;           // duration of the stand-up move
-  double stop_settle_s = 0.5;        // base settling time when stopping
+  double stand_up_s = 1.5;     // duration of the stand-up move
+  double stop_settle_s = 0.5;  // base settling time when stopping
   double swing_clearance_m = 0.15;
-  bool closed_loop = false;          // re-synchronise the SRBD with the measured base
-  double max_tilt_rad = 0.8;         // fault beyond this trunk tilt
-  double min_base_height_m = 0.2;    // fault below this trunk height
-  double damping_kd = 2.0;           // N m s/rad, own damping command (when not relying on the robot)
+  bool closed_loop = false;        // re-synchronise the SRBD with the measured base
+  double max_tilt_rad = 0.8;       // fault beyond this trunk tilt
+  double min_base_height_m = 0.2;  // fault below this trunk height
+  double damping_kd = 2.0;         // N m s/rad, own damping command (when not relying on the robot)
   WbikOptions wbik;
 };
 
@@ -105,8 +105,9 @@ class Controller {
   srbd_reference_t reference_msg_;
   controller_status_t status_;
   int64_t command_seq_ = 0;
-  double mode_time_s_ = 0;           // time in the current mode
-  std::optional<int> pending_walk_;  // walk requested while stopping/standing up
+  double mode_time_s_ = 0;            // time in the current mode
+  std::optional<int> pending_walk_;   // walk requested while stopping/standing up
+  bool robot_fallen_before_ = false;  // the robot's fall flag at the previous tick
 
   // Joint-space targets and the WBIK warm start.
   Eigen::VectorXd q_start_, q_stand_, q_d_, qd_d_, qd_prev_, qdd_d_, q_meas_, qd_meas_, tau_ff_,

@@ -18,11 +18,13 @@ ControllerNode::ControllerNode(Controller& controller, LcmBus& bus,
   buffer_.resize(1 << 16);
   period_us_.assign(kWindow, 0);
   compute_us_.assign(kWindow, 0);
-  subs_.push_back(bus_.subscribe_raw("ROBOT_STATE", [this](const lcm::ReceiveBuffer& rb) { on_state(rb); }));
+  subs_.push_back(
+      bus_.subscribe_raw("ROBOT_STATE", [this](const lcm::ReceiveBuffer& rb) { on_state(rb); }));
   subs_.back().set_queue_capacity(5);  // only the newest state matters
   subs_.push_back(bus_.subscribe<policy_select_t>(
       "POLICY_SELECT", [this](const policy_select_t& m, int64_t) { on_select(m); }));
-  subs_.push_back(bus_.subscribe_raw("EVOLOCO_ARCHIVE", [this](const lcm::ReceiveBuffer& rb) { on_archive(rb); }));
+  subs_.push_back(bus_.subscribe_raw("EVOLOCO_ARCHIVE",
+                                     [this](const lcm::ReceiveBuffer& rb) { on_archive(rb); }));
   subs_.back().set_queue_capacity(2);
 }
 
@@ -48,8 +50,8 @@ void ControllerNode::on_archive(const lcm::ReceiveBuffer& rb) {
     const archive_t a = decode_archive(rb.data, rb.data_size, "EVOLOCO_ARCHIVE message");
     if (controller_.archive() && controller_.archive()->archive_id == a.archive_id) return;
     controller_.set_archive(a);
-    std::fprintf(stderr, "evoloco-controller: archive %s from the bus (%s)\n",
-                 a.archive_id.c_str(), a.gait.c_str());
+    std::fprintf(stderr, "evoloco-controller: archive %s from the bus (%s)\n", a.archive_id.c_str(),
+                 a.gait.c_str());
   } catch (const std::exception& e) {
     std::fprintf(stderr, "evoloco-controller: archive from the bus ignored: %s\n", e.what());
   }
@@ -119,7 +121,8 @@ int ControllerNode::run(const volatile std::sig_atomic_t& stop) {
       tick_now = fresh_state_;
       if (!tick_now && monotonic_ns() - last_state_ns > timeout_ns) {
         controller_.tick_stale("no robot state for " +
-                               std::to_string((monotonic_ns() - last_state_ns) / 1'000'000) + " ms");
+                               std::to_string((monotonic_ns() - last_state_ns) / 1'000'000) +
+                               " ms");
         publish_command();
       }
     } else {
@@ -133,8 +136,8 @@ int ControllerNode::run(const volatile std::sig_atomic_t& stop) {
       if (!have_state_) {
         // Nothing to answer yet.
       } else if (t0 - last_state_ns > timeout_ns) {
-        controller_.tick_stale("no robot state for " + std::to_string((t0 - last_state_ns) / 1'000'000) +
-                               " ms");
+        controller_.tick_stale("no robot state for " +
+                               std::to_string((t0 - last_state_ns) / 1'000'000) + " ms");
         publish_command();
       } else {
         controller_.tick(state_);
@@ -153,6 +156,17 @@ int ControllerNode::run(const volatile std::sig_atomic_t& stop) {
     }
     const int64_t now = monotonic_ns();
     if (controller_.mode() != last_mode_ || now - last_status_ns_ > status_ns) {
+      if (controller_.mode() != last_mode_) {
+        static const char* names[] = {"idle", "stand-up", "stand", "walk", "stop", "damp"};
+        const int m = controller_.mode();
+        std::fprintf(stderr, "evoloco-controller: mode %s%s%s%s\n",
+                     m >= 0 && m < 6 ? names[m] : "?",
+                     m == controller_status_t::MODE_WALK
+                         ? (" (cell " + std::to_string(controller_.active_cell()) + ")").c_str()
+                         : "",
+                     controller_.status().faults ? ": " : "",
+                     controller_.status().faults ? controller_.status().fault_text.c_str() : "");
+      }
       last_mode_ = controller_.mode();
       last_status_ns_ = now;
       publish_status(wall_utime());

@@ -46,12 +46,12 @@ class ControllerNode {
   LcmBus& bus_;
   const ControllerNodeOptions options_;
   std::vector<LcmBus::Subscription> subs_;
-  robot_state_t state_;           // newest state (decoded in place)
-  joint_command_t command_;       // the command as sent
+  robot_state_t state_;      // newest state (decoded in place)
+  joint_command_t command_;  // the command as sent
   bool have_state_ = false;
-  bool fresh_state_ = false;      // a state arrived since the last tick
-  int64_t state_recv_ns_ = 0;     // CLOCK_MONOTONIC when it arrived
-  std::vector<uint8_t> buffer_;   // encode buffer, sized once
+  bool fresh_state_ = false;     // a state arrived since the last tick
+  int64_t state_recv_ns_ = 0;    // CLOCK_MONOTONIC when it arrived
+  std::vector<uint8_t> buffer_;  // encode buffer, sized once
   int8_t last_mode_ = -1;
   int64_t last_status_ns_ = 0;
   int64_t ticks_ = 0;

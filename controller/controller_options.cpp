@@ -3,34 +3,34 @@
 namespace evoloco {
 
 void add_controller_options(po::options_description& o) {
-  o.add_options()
-      ("control.rate", po::value<double>()->default_value(1000), "Hz, control loop rate")
-      ("control.stand_up_s", po::value<double>()->default_value(1.5), "s, stand-up move")
-      ("control.stop_settle_s", po::value<double>()->default_value(0.5), "s, base settling on stop")
-      ("impedance.kp", po::value<std::string>()->default_value("150"),
-       "N m/rad: one value, one per joint of a leg (HAA HFE KFE), or one per joint")
-      ("impedance.kd", po::value<std::string>()->default_value("4"), "N m s/rad, as kp")
-      ("impedance.gravity_compensation", po::value<bool>()->default_value(false),
-       "add the legs' gravity torques to tau_ff")
-      ("impedance.feedforward_acceleration", po::value<bool>()->default_value(true),
-       "add M(q) qdd_d to tau_ff")
-      ("impedance.torque_limit_scale", po::value<double>()->default_value(1.0),
-       "fraction of the URDF effort limits used to clamp torques")
-      ("impedance.damping_kd", po::value<double>()->default_value(2.0),
-       "N m s/rad, the controller's own damping command")
-      ("wbik.weight_base_position", po::value<double>()->default_value(10.0), "task weight")
-      ("wbik.weight_base_orientation", po::value<double>()->default_value(10.0), "task weight")
-      ("wbik.weight_foot", po::value<double>()->default_value(1.0), "task weight")
-      ("wbik.max_iterations", po::value<int>()->default_value(5), "QPs per tick")
-      ("wbik.tolerance", po::value<double>()->default_value(1e-4), "m, stop below this error")
-      ("wbik.damping", po::value<double>()->default_value(1e-6), "Tikhonov damping")
-      ("wbik.velocity_limit_scale", po::value<double>()->default_value(1.0),
-       "fraction of the URDF velocity limits the IK may use")
-      ("reference.swing_clearance", po::value<double>()->default_value(0.15), "m, swing apex")
-      ("reference.closed_loop", po::value<bool>()->default_value(false),
-       "re-synchronise the SRBD state with the measured base every SRBD step")
-      ("faults.max_tilt", po::value<double>()->default_value(0.8), "rad, trunk tilt -> damping")
-      ("faults.min_height", po::value<double>()->default_value(0.2), "m, trunk height -> damping");
+  o.add_options()("control.rate", po::value<double>()->default_value(1000),
+                  "Hz, control loop rate")(
+      "control.stand_up_s", po::value<double>()->default_value(1.5), "s, stand-up move")(
+      "control.stop_settle_s", po::value<double>()->default_value(0.5), "s, base settling on stop")(
+      "impedance.kp", po::value<std::string>()->default_value("150"),
+      "N m/rad: one value, one per joint of a leg (HAA HFE KFE), or one per joint")(
+      "impedance.kd", po::value<std::string>()->default_value("4"), "N m s/rad, as kp")(
+      "impedance.gravity_compensation", po::value<bool>()->default_value(false),
+      "add the legs' gravity torques to tau_ff")("impedance.feedforward_acceleration",
+                                                 po::value<bool>()->default_value(true),
+                                                 "add M(q) qdd_d to tau_ff")(
+      "impedance.torque_limit_scale", po::value<double>()->default_value(1.0),
+      "fraction of the URDF effort limits used to clamp torques")(
+      "impedance.damping_kd", po::value<double>()->default_value(2.0),
+      "N m s/rad, the controller's own damping command")(
+      "wbik.weight_base_position", po::value<double>()->default_value(10.0), "task weight")(
+      "wbik.weight_base_orientation", po::value<double>()->default_value(10.0), "task weight")(
+      "wbik.weight_foot", po::value<double>()->default_value(1.0), "task weight")(
+      "wbik.max_iterations", po::value<int>()->default_value(5), "QPs per tick")(
+      "wbik.tolerance", po::value<double>()->default_value(1e-4), "m, stop below this error")(
+      "wbik.damping", po::value<double>()->default_value(1e-6), "Tikhonov damping")(
+      "wbik.velocity_limit_scale", po::value<double>()->default_value(1.0),
+      "fraction of the URDF velocity limits the IK may use")(
+      "reference.swing_clearance", po::value<double>()->default_value(0.15), "m, swing apex")(
+      "reference.closed_loop", po::value<bool>()->default_value(false),
+      "re-synchronise the SRBD state with the measured base every SRBD step")(
+      "faults.max_tilt", po::value<double>()->default_value(0.8), "rad, trunk tilt -> damping")(
+      "faults.min_height", po::value<double>()->default_value(0.2), "m, trunk height -> damping");
 }
 
 namespace {

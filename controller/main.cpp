@@ -19,9 +19,9 @@ int main(int argc, char** argv) {
                         "config/controller.ini");
     evoloco::add_bus_options(cfg.options());
     evoloco::add_controller_options(cfg.options());
-    cfg.options().add_options()(
-        "robot.file", po::value<std::string>()->default_value("config/robots/anymal.ini"),
-        "robot description (URDF, feet, nominal stance)")(
+    cfg.options().add_options()("robot.file",
+                                po::value<std::string>()->default_value("config/robots/anymal.ini"),
+                                "robot description (URDF, feet, nominal stance)")(
         "archive", po::value<std::string>()->default_value(""),
         "archive file to load at start; empty: wait for EVOLOCO_ARCHIVE on the bus")(
         "control.mode", po::value<std::string>()->default_value("real-time"),
@@ -41,10 +41,14 @@ int main(int argc, char** argv) {
     const evoloco::ControllerParams params = evoloco::controller_params(cfg, robot, robot_file);
     evoloco::ControllerNodeOptions node;
     const std::string mode = cfg.get<std::string>("control.mode");
-    if (mode == "real-time") node.mode = evoloco::ControllerNodeOptions::Mode::kRealTime;
-    else if (mode == "lockstep") node.mode = evoloco::ControllerNodeOptions::Mode::kLockstep;
-    else cfg.fail("control.mode", "must be real-time or lockstep");
-    node.state_timeout_s = cfg.get_in_range<double>("control.state_timeout_ms", 1.0, 60000.0) * 1e-3;
+    if (mode == "real-time")
+      node.mode = evoloco::ControllerNodeOptions::Mode::kRealTime;
+    else if (mode == "lockstep")
+      node.mode = evoloco::ControllerNodeOptions::Mode::kLockstep;
+    else
+      cfg.fail("control.mode", "must be real-time or lockstep");
+    node.state_timeout_s =
+        cfg.get_in_range<double>("control.state_timeout_ms", 1.0, 60000.0) * 1e-3;
     node.status_rate_hz = cfg.get_in_range<double>("control.status_rate", 0.1, 1000.0);
     node.reference_every = cfg.get_in_range<int>("control.reference_every", 0, 1000000);
     node.duration_s = cfg.get_in_range<double>("control.duration", 0.0, 1e9);

@@ -5,7 +5,9 @@
 namespace evoloco {
 
 namespace {
-Eigen::Matrix3d rz(double yaw) { return Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).matrix(); }
+Eigen::Matrix3d rz(double yaw) {
+  return Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).matrix();
+}
 
 Eigen::Vector3d so3_log(const Eigen::Matrix3d& R) {
   const Eigen::AngleAxisd aa(R);
@@ -42,8 +44,8 @@ void SrbdReference::start(std::span<const float> params, double anchor_x, double
     const FootState& f = next_.feet[i];
     if (!f.stance) {
       liftoff_t_[i] = -(f.phase % gait.cycle_steps) * dt;
-      swing_[i] = SwingSpline(f.position_world, f.next_foothold_world, gait.swing_steps * dt,
-                              clearance_m_);
+      swing_[i] =
+          SwingSpline(f.position_world, f.next_foothold_world, gait.swing_steps * dt, clearance_m_);
     }
   }
   k_ = -1;  // srbd_step makes prev_ the initial state (index 0) and computes index 1
@@ -72,8 +74,8 @@ void SrbdReference::srbd_step(const MeasuredBase* measured) {
     prev_.v_world.head<2>() = v_meas.head<2>();
     const double yaw_meas = std::atan2(R_meas_srbd(1, 0), R_meas_srbd(0, 0));
     const double yaw_srbd = std::atan2(prev_.R_world_body(1, 0), prev_.R_world_body(0, 0));
-    prev_.R_world_body =
-        Eigen::AngleAxisd(yaw_meas - yaw_srbd, Eigen::Vector3d::UnitZ()).matrix() * prev_.R_world_body;
+    prev_.R_world_body = Eigen::AngleAxisd(yaw_meas - yaw_srbd, Eigen::Vector3d::UnitZ()).matrix() *
+                         prev_.R_world_body;
     const Eigen::Vector3d omega_srbd_world = prev_.R_world_body * prev_.omega_body;
     const Eigen::Vector3d omega_mix(omega_srbd_world.x(), omega_srbd_world.y(),
                                     (anchor_R_.transpose() * omega_world).z());
@@ -92,8 +94,8 @@ void SrbdReference::srbd_step(const MeasuredBase* measured) {
     const FootState& f = next_.feet[i];
     if (!f.stance && prev_.feet[i].stance) {  // lift-off at index k_ + 1
       liftoff_t_[i] = (k_ + 1) * dt;
-      swing_[i] = SwingSpline(f.position_world, f.next_foothold_world, gait.swing_steps * dt,
-                              clearance_m_);
+      swing_[i] =
+          SwingSpline(f.position_world, f.next_foothold_world, gait.swing_steps * dt, clearance_m_);
     }
   }
 }
@@ -114,8 +116,8 @@ void SrbdReference::fill_sample() {
   out.t_s = t_s_;
   const Eigen::Vector3d com = (1 - alpha) * prev_.p_world + alpha * next_.p_world;
   const Eigen::Matrix3d R =
-      prev_.R_world_body * so3_exp(alpha * so3_log(prev_.R_world_body.transpose() *
-                                                          next_.R_world_body));
+      prev_.R_world_body *
+      so3_exp(alpha * so3_log(prev_.R_world_body.transpose() * next_.R_world_body));
   const Eigen::Matrix3d R_world = to_world(R);
   const Eigen::Vector3d omega_world = R_world * next_.omega_body;
   const Eigen::Vector3d com_offset_world = R_world * com_body_;

@@ -65,7 +65,9 @@ class SrbdReference {
   Eigen::Matrix3d to_world(const Eigen::Matrix3d& R_srbd) const;
   bool valid() const { return valid_; }
   // For a foot in swing now: its touch-down point (world contact point) and the swing time left.
-  Eigen::Vector3d touchdown_world(int foot) const { return to_world(swing_[foot].touchdown_world()); }
+  Eigen::Vector3d touchdown_world(int foot) const {
+    return to_world(swing_[foot].touchdown_world());
+  }
   double swing_remaining_s(int foot) const {
     return std::max(0.0, liftoff_t_[foot] + swing_[foot].duration_s() - t_s_);
   }  // false once the SRBD state went non-finite
@@ -81,8 +83,8 @@ class SrbdReference {
   bool running_ = false;
   bool closed_loop_ = false;
   bool valid_ = true;
-  double t_s_ = 0;   // control time since start
-  int k_ = 0;        // SRBD step index of prev_
+  double t_s_ = 0;  // control time since start
+  int k_ = 0;       // SRBD step index of prev_
   SrbdState prev_, next_;
   FootForces forces_{};  // applied during prev_ -> next_
   std::array<SwingSpline, kMaxFeet> swing_{};

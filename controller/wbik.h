@@ -64,7 +64,8 @@ class Wbik {
   // Joint velocities (rad/s) that best realise a base twist and foot velocities at (base, q):
   // the same weighted tasks as solve(), bounded by the velocity limits.
   void solve_velocity(const BasePose& base, const Eigen::VectorXd& q,
-                      const Eigen::Vector3d& base_vel_world, const Eigen::Vector3d& base_angvel_world,
+                      const Eigen::Vector3d& base_vel_world,
+                      const Eigen::Vector3d& base_angvel_world,
                       const std::array<Eigen::Vector3d, kMaxWbikLegs>& foot_vel_world,
                       Eigen::VectorXd& qd);
 

@@ -38,7 +38,8 @@ CellTracking track_cell(const RobotModel& robot, const SimulatorParams& sim_para
   bool walk_requested = false, walking = false;
   Eigen::Vector3d robot_start = Eigen::Vector3d::Zero(), ref_start = Eigen::Vector3d::Zero();
   std::vector<double> compute_us;
-  compute_us.reserve(static_cast<size_t>((options.walk_s + options.stand_s) / ctrl_params.dt_s) + 16);
+  compute_us.reserve(static_cast<size_t>((options.walk_s + options.stand_s) / ctrl_params.dt_s) +
+                     16);
   double residual_sum = 0;
   int residual_n = 0;
   const int ticks = static_cast<int>((options.stand_s + options.walk_s) / ctrl_params.dt_s);
@@ -89,12 +90,12 @@ CellTracking track_cell(const RobotModel& robot, const SimulatorParams& sim_para
   out.position_error_ratio =
       std::hypot(out.robot_x - out.srbd_x, out.robot_y - out.srbd_y) / std::max(srbd_dist, 1e-6);
   const double robot_dist = std::hypot(out.robot_x, out.robot_y);
-  out.heading_error_deg =
-      robot_dist > 1e-6 && srbd_dist > 1e-6
-          ? std::abs(std::remainder(std::atan2(out.robot_y, out.robot_x) -
-                                        std::atan2(out.srbd_y, out.srbd_x),
-                                    2 * M_PI)) * 180.0 / M_PI
-          : 180.0;
+  out.heading_error_deg = robot_dist > 1e-6 && srbd_dist > 1e-6
+                              ? std::abs(std::remainder(std::atan2(out.robot_y, out.robot_x) -
+                                                            std::atan2(out.srbd_y, out.srbd_x),
+                                                        2 * M_PI)) *
+                                    180.0 / M_PI
+                              : 180.0;
   out.mean_wbik_residual_m = residual_n ? residual_sum / residual_n : 0;
   out.compute_p50_us = percentile(compute_us, 0.5);
   out.compute_p99_us = percentile(compute_us, 0.99);

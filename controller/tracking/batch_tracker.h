@@ -13,16 +13,16 @@
 namespace evoloco {
 
 struct TrackOptions {
-  double walk_s = 10.0;   // s of walking per cell (the episode length)
-  double stand_s = 0.6;   // s standing (stand-up included) before the walk
+  double walk_s = 10.0;      // s of walking per cell (the episode length)
+  double stand_s = 0.6;      // s standing (stand-up included) before the walk
   int physics_per_tick = 1;  // simulator steps per controller tick (dt_control / dt_physics)
 };
 
 struct CellTracking {
   int cell = -1;
   bool fell = false;
-  std::string fault;             // why it stopped early, "" when it walked the whole time
-  double walked_s = 0;           // s of walking before a fall/fault
+  std::string fault;                // why it stopped early, "" when it walked the whole time
+  double walked_s = 0;              // s of walking before a fall/fault
   double srbd_x = 0, srbd_y = 0;    // m, SRBD COM displacement over the walk, world
   double robot_x = 0, robot_y = 0;  // m, robot trunk displacement over the walk, world
   double position_error_ratio = 0;  // |robot - srbd| / |srbd|

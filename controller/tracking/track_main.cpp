@@ -25,7 +25,8 @@ int main(int argc, char** argv) {
                         "config/track.ini");
     evoloco::add_simulator_options(cfg.options());
     evoloco::add_controller_options(cfg.options());
-    cfg.options().add_options()("archive", po::value<std::string>(), "archive file (archive.lcmbin)")(
+    cfg.options().add_options()("archive", po::value<std::string>(),
+                                "archive file (archive.lcmbin)")(
         "out", po::value<std::string>()->default_value("out/track"), "output directory")(
         "cells", po::value<std::string>()->default_value("all"),
         "cells to track: all, or a list such as \"0 45 90\"")(
@@ -37,12 +38,12 @@ int main(int argc, char** argv) {
     const evoloco::archive_t archive = evoloco::load_archive(archive_path);
     const evoloco::RobotModel robot = evoloco::load_robot(cfg);
     const evoloco::SimulatorParams sim_params = evoloco::simulator_params(cfg);
-    const evoloco::ControllerParams ctrl_params =
-        evoloco::controller_params(
+    const evoloco::ControllerParams ctrl_params = evoloco::controller_params(
         cfg, robot, evoloco::resolve_project_path(cfg.get_path("robot.file")).string());
     evoloco::TrackOptions opt;
     opt.walk_s = cfg.get_in_range<double>("walk_s", 0.01, 3600.0);
-    opt.physics_per_tick = std::max(1, static_cast<int>(std::lround(ctrl_params.dt_s / sim_params.world.dt_s)));
+    opt.physics_per_tick =
+        std::max(1, static_cast<int>(std::lround(ctrl_params.dt_s / sim_params.world.dt_s)));
     const int threads = cfg.get_in_range<int>("threads", 1, 64);
 
     std::vector<int> cells;
@@ -60,12 +61,13 @@ int main(int argc, char** argv) {
     }
     const fs::path out_dir = cfg.get<std::string>("out");
     fs::create_directories(out_dir);
-    std::printf("evoloco-track: archive %s (%s, %d filled cells), tracking %zu cells for %.1f s "
-                "each on %d threads, %s loop\n",
-                archive.archive_id.c_str(), archive.gait.c_str(),
-                static_cast<int>(std::count_if(archive.cells.begin(), archive.cells.end(),
-                                               [](const auto& c) { return c.filled; })),
-                cells.size(), opt.walk_s, threads, ctrl_params.closed_loop ? "closed" : "open");
+    std::printf(
+        "evoloco-track: archive %s (%s, %d filled cells), tracking %zu cells for %.1f s "
+        "each on %d threads, %s loop\n",
+        archive.archive_id.c_str(), archive.gait.c_str(),
+        static_cast<int>(std::count_if(archive.cells.begin(), archive.cells.end(),
+                                       [](const auto& c) { return c.filled; })),
+        cells.size(), opt.walk_s, threads, ctrl_params.closed_loop ? "closed" : "open");
     std::fflush(stdout);
 
     std::vector<evoloco::CellTracking> results(cells.size());
@@ -78,11 +80,12 @@ int main(int argc, char** argv) {
         const int d = ++done;
         const std::lock_guard<std::mutex> lock(print);
         const auto& r = results[i];
-        std::printf("  [%3d/%zu] cell %3d  %s  srbd (%+.2f, %+.2f)  robot (%+.2f, %+.2f)  "
-                    "err %.2f  heading %.1f deg%s%s\n",
-                    d, cells.size(), r.cell, r.fell ? "FELL " : "ok   ", r.srbd_x, r.srbd_y,
-                    r.robot_x, r.robot_y, r.position_error_ratio, r.heading_error_deg,
-                    r.fault.empty() ? "" : "  ", r.fault.c_str());
+        std::printf(
+            "  [%3d/%zu] cell %3d  %s  srbd (%+.2f, %+.2f)  robot (%+.2f, %+.2f)  "
+            "err %.2f  heading %.1f deg%s%s\n",
+            d, cells.size(), r.cell, r.fell ? "FELL " : "ok   ", r.srbd_x, r.srbd_y, r.robot_x,
+            r.robot_y, r.position_error_ratio, r.heading_error_deg, r.fault.empty() ? "" : "  ",
+            r.fault.c_str());
         std::fflush(stdout);
       }
     };
@@ -100,27 +103,30 @@ int main(int argc, char** argv) {
         << ",\n  \"cells\": " << s.cells << ",\n  \"tracked\": " << s.tracked
         << ",\n  \"median_position_error_ratio\": " << s.median_position_error_ratio
         << ",\n  \"median_heading_error_deg\": " << s.median_heading_error_deg
-        << ",\n  \"compute_p50_us\": " << s.compute_p50_us << ",\n  \"compute_p99_us\": "
-        << s.compute_p99_us << ",\n  \"per_cell\": [\n";
+        << ",\n  \"compute_p50_us\": " << s.compute_p50_us
+        << ",\n  \"compute_p99_us\": " << s.compute_p99_us << ",\n  \"per_cell\": [\n";
       for (size_t i = 0; i < results.size(); ++i) {
         const auto& r = results[i];
         f << "    {\"cell\": " << r.cell << ", \"fell\": " << (r.fell ? "true" : "false")
           << ", \"walked_s\": " << r.walked_s << ", \"srbd_x\": " << r.srbd_x
           << ", \"srbd_y\": " << r.srbd_y << ", \"robot_x\": " << r.robot_x
-          << ", \"robot_y\": " << r.robot_y << ", \"position_error_ratio\": "
-          << r.position_error_ratio << ", \"heading_error_deg\": " << r.heading_error_deg
+          << ", \"robot_y\": " << r.robot_y
+          << ", \"position_error_ratio\": " << r.position_error_ratio
+          << ", \"heading_error_deg\": " << r.heading_error_deg
           << ", \"mean_wbik_residual_m\": " << r.mean_wbik_residual_m
-          << ", \"compute_p50_us\": " << r.compute_p50_us << ", \"compute_p99_us\": "
-          << r.compute_p99_us << "}" << (i + 1 < results.size() ? "," : "") << "\n";
+          << ", \"compute_p50_us\": " << r.compute_p50_us
+          << ", \"compute_p99_us\": " << r.compute_p99_us << "}"
+          << (i + 1 < results.size() ? "," : "") << "\n";
       }
       f << "  ]\n}\n";
     }
     fs::rename(json.string() + ".tmp", json);
-    std::printf("evoloco-track: %d/%d cells tracked without falling, median position error "
-                "ratio %.3f, median heading error %.1f deg, controller compute p50 %.1f us p99 "
-                "%.1f us\n  wrote %s\n",
-                s.tracked, s.cells, s.median_position_error_ratio, s.median_heading_error_deg,
-                s.compute_p50_us, s.compute_p99_us, json.c_str());
+    std::printf(
+        "evoloco-track: %d/%d cells tracked without falling, median position error "
+        "ratio %.3f, median heading error %.1f deg, controller compute p50 %.1f us p99 "
+        "%.1f us\n  wrote %s\n",
+        s.tracked, s.cells, s.median_position_error_ratio, s.median_heading_error_deg,
+        s.compute_p50_us, s.compute_p99_us, json.c_str());
     return 0;
   });
 }

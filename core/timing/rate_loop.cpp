@@ -13,7 +13,9 @@ int64_t monotonic_ns() {
 RateLoop::RateLoop(double period_s)
     : period_ns_(static_cast<int64_t>(period_s * 1e9 + 0.5)), next_ns_(monotonic_ns()) {}
 
-void RateLoop::reset() { next_ns_ = monotonic_ns(); }
+void RateLoop::reset() {
+  next_ns_ = monotonic_ns();
+}
 
 int64_t RateLoop::wait() {
   next_ns_ += period_ns_;
