@@ -5,6 +5,7 @@
 #include <cerrno>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <ctime>
 #include <sstream>
 
@@ -23,6 +24,21 @@ std::string expand_time(const std::string& pattern) {
   char buf[256];
   const size_t n = std::strftime(buf, sizeof buf, pattern.c_str(), &tm);
   return n ? std::string(buf, n) : pattern;
+}
+
+// The logger must not lose what the bus delivers while it waits for a CPU: give a udpm socket
+// a large receive buffer unless the URL chooses one.
+evoloco::BusOptions with_socket_buffer(evoloco::BusOptions bus, int bytes) {
+  if (bus.url.empty()) {
+    const char* env = std::getenv("LCM_DEFAULT_URL");
+    bus.url = env && *env ? env : evoloco::kDefaultLcmUrl;
+  }
+  if (bytes > 0 && bus.url.rfind("udpm://", 0) == 0 &&
+      bus.url.find("recv_buf_size") == std::string::npos) {
+    bus.url += (bus.url.find('?') == std::string::npos ? "?" : "&");
+    bus.url += "recv_buf_size=" + std::to_string(bytes);
+  }
+  return bus;
 }
 
 }  // namespace
@@ -47,6 +63,9 @@ int main(int argc, char** argv) {
         ("channels.exclude", value<std::string>()->default_value(""), "channel regex to skip")   //
         ("buffer.slots", value<int>()->default_value(8192), "messages the ring buffers")         //
         ("buffer.slot_bytes", value<int>()->default_value(4096), "bytes preallocated per slot")  //
+        ("buffer.socket_bytes", value<int>()->default_value(4 << 20),
+         "UDP receive buffer asked for a udpm URL without recv_buf_size (the kernel caps it at "
+         "net.core.rmem_max); absorbs bursts while the logger is not scheduled; 0: LCM default")  //
         ("run.configs", value<std::string>()->default_value(""),
          "config files recorded in the run info (space-separated)")  //
         ("run.robot", value<std::string>()->default_value("config/robots/anymal.ini"),
@@ -90,7 +109,8 @@ int main(int argc, char** argv) {
     sigaddset(&signals, SIGTERM);
     pthread_sigmask(SIG_BLOCK, &signals, nullptr);
 
-    evoloco::LcmBus bus(evoloco::bus_options(cfg));
+    evoloco::LcmBus bus(with_socket_buffer(
+        evoloco::bus_options(cfg), cfg.get_in_range<int>("buffer.socket_bytes", 0, 1 << 30)));
     evoloco::set_entry(info, "lcm.url", bus.url());
     evoloco::Recorder recorder(options, info);
     recorder.start(bus.lcm());

@@ -26,6 +26,10 @@ namespace fs = std::filesystem;
 using namespace std::chrono_literals;
 using testing::Subprocess;
 
+// Subscribers in the test get a large UDP receive buffer, as the logger does, so a busy machine
+// does not make them lose packets.
+const std::string kSubscriberUrl = std::string(kDefaultLcmUrl) + "&recv_buf_size=4194304";
+
 std::string read_text(const fs::path& p) {
   std::ifstream in(p);
   std::stringstream s;
@@ -200,7 +204,7 @@ TEST_F(LoggerProcess, LcmLogplayerPlaysTheFileBackAndASubscriberGetsEveryMessage
   const LogSummary s = summarize_log(log);
   ASSERT_FALSE(s.error);
 
-  lcm::LCM lcm(kDefaultLcmUrl);
+  lcm::LCM lcm(kSubscriberUrl);
   ASSERT_TRUE(lcm.good());
   struct Counter {
     std::map<std::string, int64_t> n;
@@ -231,7 +235,7 @@ TEST_F(LoggerProcess, LcmLogplayerPlaysTheFileBackAndASubscriberGetsEveryMessage
 
 TEST_F(LoggerProcess, ReplayToolPlaysTheLogOntoTheBusWithAChannelFilter) {
   const fs::path log = record(scratch_.path() / "logs");
-  LcmBus bus({kDefaultLcmUrl, ""});
+  LcmBus bus({kSubscriberUrl, ""});
   std::vector<int64_t> seqs;
   int commands = 0;
   auto s1 = bus.subscribe<robot_state_t>(
