@@ -11,3 +11,9 @@ target_compile_definitions(logger_process_test PRIVATE
   LOGGER_TEST_PUBLISHER="$<TARGET_FILE:logger_test_publisher>"
   LCM_LOGPLAYER="/usr/bin/lcm-logplayer")
 add_dependencies(logger_process_test logger_test_publisher evoloco-logger evoloco-log)
+# With the simulator in the build: a lockstep simulator run recorded and verified.
+if(TARGET evoloco-simulator)
+  target_compile_definitions(logger_process_test PRIVATE
+    EVOLOCO_SIMULATOR="$<TARGET_FILE:evoloco-simulator>")
+  add_dependencies(logger_process_test evoloco-simulator)
+endif()

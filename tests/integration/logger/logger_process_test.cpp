@@ -402,5 +402,58 @@ TEST_F(LoggerProcess, VerifyToolReproducesTheCommandsOfARecordedRun) {
   EXPECT_NE(out.find("first difference: command answering state seq 0"), std::string::npos) << out;
 }
 
+#ifdef EVOLOCO_SIMULATOR
+// A lockstep run of the real simulator, answered by the pd_hold stand-in controller: the log
+// holds one state and one command per physics step, and verify reproduces every command.
+// (With the controller library, the stand-in becomes evoloco-controller and the producer the
+// controller's.)
+TEST_F(LoggerProcess, RecordsALockstepSimulatorRunThatVerifyReproduces) {
+  const fs::path dir = scratch_.path() / "logs";
+  auto logger = start_logger(dir);
+  const fs::path responder_out = scratch_.path() / "responder.txt";
+  Subprocess responder({LOGGER_TEST_PUBLISHER, "--respond_s", "30"}, responder_out);
+  ASSERT_TRUE(testing::eventually(
+      [&] { return read_text(responder_out).find("responding") != std::string::npos; }, 10s));
+  std::string sim_out;
+  ASSERT_EQ(run({EVOLOCO_SIMULATOR, "--sim.mode", "lockstep", "--sim.duration", "0.3"},
+                scratch_.path() / "simulator.txt", &sim_out),
+            0)
+      << sim_out;
+  ASSERT_TRUE(testing::eventually(
+      [&] {
+        const auto files = logs_in(dir);
+        if (files.empty()) return false;
+        const auto s = summarize_log(files.front());
+        return s.channels.channels().count("ROBOT_COMMAND") &&
+               s.channels.channels().at("ROBOT_COMMAND").messages >= 300;
+      },
+      10s));
+  EXPECT_EQ(logger->stop(5s), 0);
+  responder.stop();
+  const fs::path log = logs_in(dir).front();
+  const LogSummary s = summarize_log(log);
+  const auto& states = s.channels.channels().at("ROBOT_STATE");
+  EXPECT_GE(states.messages, 300);
+  EXPECT_EQ(states.seq_gaps, 0);
+  EXPECT_EQ(states.seq_resets, 0);  // lockstep never had to re-send a state
+  std::string out;
+  EXPECT_EQ(run({testing::bin_path("evoloco-log").string(), "verify", log.string()},
+                scratch_.path() / "verify.txt", &out),
+            0)
+      << out;
+  EXPECT_TRUE(
+      std::regex_search(out, std::regex(R"(([0-9]+) compared, \1 equal, 0 missing, 0 unexpected)")))
+      << out;
+  EXPECT_EQ(run({testing::bin_path("evoloco-log").string(), "export", log.string(), "--out",
+                 (scratch_.path() / "csv").string()},
+                scratch_.path() / "export.txt", &out),
+            0)
+      << out;
+  const auto csv = testing::read_csv(scratch_.path() / "csv" / "ROBOT_STATE.csv");
+  EXPECT_EQ(csv.rows.size(), static_cast<size_t>(states.messages));
+  EXPECT_EQ(csv.at(0, "joint_names[0]"), "LF_HAA");
+}
+#endif
+
 }  // namespace
 }  // namespace evoloco

@@ -1,6 +1,7 @@
 // logger_test_publisher: a real publisher process for the logger's integration tests. Publishes
 // a ROBOT_STATE stream (seq 0, 1, ... with chosen jumps, i.e. messages "lost" on purpose), the
-// pd_hold command answering each state, and one sample of every project type.
+// pd_hold command answering each state, and one sample of every project type. With
+// --respond_s it is a stand-in controller instead: it answers every ROBOT_STATE it receives.
 #include <chrono>
 #include <cstdio>
 #include <thread>
@@ -21,7 +22,10 @@ int main(int argc, char** argv) {
          "pairs 'AT N ...': after the state with seq AT, seq jumps by N extra")                 //
         ("commands", value<bool>()->default_value(true), "publish ROBOT_COMMAND too")           //
         ("samples", value<bool>()->default_value(true), "one message of every type, SAMPLE_*")  //
-        ("seed", value<int>()->default_value(1), "seed of the sample values");
+        ("seed", value<int>()->default_value(1), "seed of the sample values")                   //
+        ("respond_s", value<double>()->default_value(0),
+         "instead: answer every ROBOT_STATE with its pd_hold command for this long (a stand-in "
+         "controller for a lockstep simulator)");
     evoloco::add_bus_options(cfg.options());
     if (!cfg.parse(argc, argv)) return 0;
     const auto skip = cfg.get_numbers("skip");
@@ -33,6 +37,21 @@ int main(int argc, char** argv) {
     evoloco::LcmBus bus(evoloco::bus_options(cfg));
     const evoloco::PdHoldParams params{
         {0, 0.4, -0.8, 0, 0.4, -0.8, 0, -0.4, 0.8, 0, -0.4, 0.8}, 80, 2};
+    if (const double respond_s = cfg.get_in_range<double>("respond_s", 0, 3600); respond_s > 0) {
+      int64_t answered = 0;
+      auto sub = bus.subscribe<evoloco::robot_state_t>(
+          "ROBOT_STATE", [&](const evoloco::robot_state_t& state, int64_t) {
+            bus.publish("ROBOT_COMMAND", evoloco::pd_hold_command(state, params));
+            ++answered;
+          });
+      std::printf("responding\n");
+      std::fflush(stdout);
+      const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(respond_s);
+      while (std::chrono::steady_clock::now() < end) bus.handle_timeout_ms(50);
+      std::printf("answered %lld states\n", static_cast<long long>(answered));
+      return 0;
+    }
+
     const auto start = std::chrono::steady_clock::now();
     int64_t seq = 0;
     for (int i = 0; i < count; ++i) {
