@@ -1,6 +1,6 @@
 # controller: SRBD reference, swing splines, WBIK on KDL chains, impedance, safety, the loop.
 file(GLOB CONTROLLER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-list(FILTER CONTROLLER_SOURCES EXCLUDE REGEX "_main\\.cpp$")
+list(FILTER CONTROLLER_SOURCES EXCLUDE REGEX "(/main|_main)\\.cpp$")
 add_library(controller STATIC ${CONTROLLER_SOURCES})
 target_include_directories(controller PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(controller PUBLIC core)

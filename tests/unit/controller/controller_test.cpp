@@ -1,0 +1,185 @@
+// The controller's mode machine and safety, on the real ODE robot coupled in process.
+#include "controller/controller.h"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <random>
+
+#include "core/archive/archive_file.h"
+#include "simulator/simulator.h"
+#include "tests/support/subprocess.h"
+
+namespace evoloco {
+namespace {
+
+const std::string kRobotFile = testing::source_path("config/robots/anymal.ini").string();
+
+const RobotModel& robot() {
+  static const RobotModel r = RobotModel::load(kRobotFile);
+  return r;
+}
+
+ControllerParams params() {
+  ControllerParams p;
+  p.robot_file = kRobotFile;
+  p.kp = Eigen::VectorXd::Constant(12, 150);
+  p.kd = Eigen::VectorXd::Constant(12, 4);
+  p.stand_up_s = 0.5;
+  return p;
+}
+
+// A small archive of random policies with the trot configuration.
+archive_t random_archive() {
+  std::ifstream in(testing::source_path("config/evolver/trot.ini"));
+  archive_t a{};
+  a.config_text = std::string{std::istreambuf_iterator<char>(in), {}};
+  a.robot = "anymal";
+  a.gait = "trot";
+  a.num_inputs = 26;
+  a.num_hidden = 5;
+  a.num_outputs = 12;
+  a.activation = "tanh";
+  a.num_cells = 180;
+  std::mt19937_64 rng(9);
+  std::uniform_real_distribution<float> u(-0.05f, 0.05f);
+  for (int c = 0; c < 180; ++c) {
+    archive_cell_t cell{};
+    cell.filled = c % 2 == 0;
+    cell.num_params = cell.filled ? 207 : 0;
+    for (int k = 0; k < cell.num_params; ++k) cell.params.push_back(u(rng));
+    a.cells.push_back(cell);
+  }
+  set_archive_id(a);
+  return a;
+}
+
+struct Rig {
+  Rig() : sim(robot(), SimulatorParams{}), ctrl(robot(), params()) { sim.reset(); }
+  void run(double seconds) {
+    for (int k = 0; k < static_cast<int>(seconds * 1000); ++k) {
+      sim.set_command(ctrl.tick(sim.state()));
+      sim.step();
+    }
+  }
+  void request(int8_t command, int cell = 0) {
+    policy_select_t r{};
+    r.command = command;
+    r.cell = cell;
+    last_request_ok = ctrl.request(r);
+  }
+  double height() const { return sim.state().base_pos_world[2]; }
+  Simulator sim;
+  Controller ctrl;
+  bool last_request_ok = false;
+};
+
+TEST(Controller, IdleSendsDampingUntilAskedToStand) {
+  Rig rig;
+  rig.run(0.05);
+  EXPECT_EQ(rig.ctrl.mode(), +controller_status_t::MODE_IDLE);
+  EXPECT_EQ(rig.ctrl.command().mode, +joint_command_t::MODE_DAMPING);
+  EXPECT_EQ(rig.ctrl.command().state_seq, rig.sim.state().seq - 1);  // answers the state it saw
+}
+
+TEST(Controller, StandsUpFromTheFloorAndHoldsTheStance) {
+  Rig rig;
+  rig.run(1.5);  // damping: the robot sinks to the ground
+  const double lying = rig.height();
+  EXPECT_LT(lying, 0.35);
+  rig.request(policy_select_t::COMMAND_STAND);
+  rig.run(0.5 + 1.5);
+  EXPECT_EQ(rig.ctrl.mode(), +controller_status_t::MODE_STAND);
+  const double nominal = robot().srbd_parameters().base_height;
+  EXPECT_NEAR(rig.height(), nominal, 0.03);
+  for (int j = 0; j < 12; ++j) EXPECT_NEAR(rig.sim.state().q[j], robot().nominal_q()[j], 0.1);
+}
+
+TEST(Controller, WalkNeedsAnArchiveAFilledCellAndAStance) {
+  Rig rig;
+  rig.request(policy_select_t::COMMAND_WALK, 0);
+  EXPECT_FALSE(rig.last_request_ok);  // no archive
+  rig.ctrl.set_archive(random_archive());
+  rig.request(policy_select_t::COMMAND_WALK, 0);
+  EXPECT_FALSE(rig.last_request_ok);  // idle: stand first
+  rig.request(policy_select_t::COMMAND_STAND);
+  rig.run(0.7);
+  rig.request(policy_select_t::COMMAND_WALK, 1);
+  EXPECT_FALSE(rig.last_request_ok);  // cell 1 is empty
+  rig.request(policy_select_t::COMMAND_WALK, 2);
+  EXPECT_TRUE(rig.last_request_ok);
+  rig.run(0.5);
+  EXPECT_EQ(rig.ctrl.mode(), +controller_status_t::MODE_WALK);
+  EXPECT_EQ(rig.ctrl.active_cell(), 2);
+  EXPECT_EQ(rig.ctrl.command().mode, +joint_command_t::MODE_IMPEDANCE);
+}
+
+TEST(Controller, StopEndsTheWalkInAStance) {
+  Rig rig;
+  rig.ctrl.set_archive(random_archive());
+  rig.request(policy_select_t::COMMAND_STAND);
+  rig.run(0.7);
+  rig.request(policy_select_t::COMMAND_WALK, 4);
+  rig.run(1.0);
+  ASSERT_EQ(rig.ctrl.mode(), +controller_status_t::MODE_WALK);
+  rig.request(policy_select_t::COMMAND_STOP);
+  EXPECT_EQ(rig.ctrl.mode(), +controller_status_t::MODE_STOP);
+  rig.run(1.5);
+  EXPECT_EQ(rig.ctrl.mode(), +controller_status_t::MODE_STAND);
+  EXPECT_FALSE(rig.sim.fallen());
+  rig.run(1.0);  // and it keeps standing
+  EXPECT_GT(rig.height(), 0.4);
+}
+
+TEST(Controller, StaleStateDampsAndLatchesAFault) {
+  Rig rig;
+  rig.request(policy_select_t::COMMAND_STAND);
+  rig.run(0.7);
+  const joint_command_t& c = rig.ctrl.tick_stale("no robot state for 60 ms");
+  EXPECT_EQ(c.mode, +joint_command_t::MODE_DAMPING);
+  EXPECT_EQ(rig.ctrl.mode(), +controller_status_t::MODE_DAMP);
+  EXPECT_TRUE(rig.ctrl.status().faults & controller_status_t::FAULT_STALE_STATE);
+  rig.run(0.1);  // states again: still damping until a new stand request
+  EXPECT_EQ(rig.ctrl.mode(), +controller_status_t::MODE_DAMP);
+  rig.request(policy_select_t::COMMAND_STAND);
+  EXPECT_EQ(rig.ctrl.mode(), +controller_status_t::MODE_STAND_UP);
+  EXPECT_EQ(rig.ctrl.status().faults, 0);
+}
+
+TEST(Controller, ExcessiveTiltDamps) {
+  Rig rig;
+  rig.request(policy_select_t::COMMAND_STAND);
+  rig.run(0.7);
+  robot_state_t tilted = rig.sim.state();
+  const Eigen::Quaterniond q(Eigen::AngleAxisd(1.0, Eigen::Vector3d::UnitX()));
+  tilted.base_quat_world[0] = q.w();
+  tilted.base_quat_world[1] = q.x();
+  tilted.base_quat_world[2] = q.y();
+  tilted.base_quat_world[3] = q.z();
+  rig.ctrl.tick(tilted);
+  EXPECT_EQ(rig.ctrl.mode(), +controller_status_t::MODE_DAMP);
+  EXPECT_TRUE(rig.ctrl.status().faults & controller_status_t::FAULT_TILT);
+  EXPECT_EQ(rig.ctrl.command().mode, +joint_command_t::MODE_DAMPING);
+}
+
+TEST(Controller, ARobotWithTheWrongJointCountIsAFault) {
+  Rig rig;
+  robot_state_t s = rig.sim.state();
+  s.num_joints = 11;
+  s.q.pop_back();
+  rig.ctrl.tick(s);
+  EXPECT_EQ(rig.ctrl.mode(), +controller_status_t::MODE_DAMP);
+  EXPECT_NE(rig.ctrl.status().fault_text.find("11 joints"), std::string::npos);
+}
+
+TEST(Controller, ArchiveForAnotherRobotIsRefused) {
+  Rig rig;
+  archive_t a = random_archive();
+  a.num_inputs = 30;
+  a.num_outputs = 15;  // five feet
+  EXPECT_THROW(rig.ctrl.set_archive(a), std::invalid_argument);
+  EXPECT_FALSE(rig.ctrl.has_archive());
+}
+
+}  // namespace
+}  // namespace evoloco
