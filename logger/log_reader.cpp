@@ -65,7 +65,12 @@ std::optional<LogEventView> LogReader::next() {
   }
   const int64_t body = int64_t{channel_len} + data_len;
   const int64_t end = offset_ + static_cast<int64_t>(kHeader) + body;
-  if (file_size_ > 0 && end > file_size_) {
+  if (end > file_size_) {
+    std::error_code ec;  // the file may have grown since it was opened (a live log)
+    const auto now = std::filesystem::file_size(path_, ec);
+    if (!ec) file_size_ = static_cast<int64_t>(now);
+  }
+  if (end > file_size_) {
     fail(offset_, "truncated event (needs " + std::to_string(end - offset_) + " bytes, " +
                       std::to_string(file_size_ - offset_) + " left in the file)");
     return std::nullopt;

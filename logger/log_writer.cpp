@@ -37,7 +37,11 @@ LogWriter::LogWriter(LogWriterOptions options, run_info_t run_info)
 }
 
 LogWriter::~LogWriter() {
-  if (file_) flush();
+  try {
+    if (file_) flush();
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "evoloco logger: %s\n", e.what());  // destructors must not throw
+  }
 }
 
 void LogWriter::open_next() {

@@ -131,9 +131,11 @@ int main(int argc, char** argv) {
       const std::chrono::duration<double> elapsed = std::chrono::steady_clock::now() - start;
       if (duration_s > 0 && elapsed.count() >= duration_s) break;
     }
-    recorder.stop();  // throws the writer's error, if any
+    recorder.stop();
     std::printf("evoloco-logger: stopped (%s); %lld messages written to %zu file(s):\n",
-                signal_number ? strsignal(signal_number) : "duration reached",
+                signal_number               ? strsignal(signal_number)
+                : !recorder.error().empty() ? "write error"
+                                            : "duration reached",
                 static_cast<long long>(recorder.written()), recorder.files().size());
     for (const auto& f : recorder.files()) std::printf("  %s\n", f.c_str());
     recorder.stats().print(stdout);
@@ -144,6 +146,10 @@ int main(int argc, char** argv) {
           static_cast<long long>(recorder.dropped()));
     }
     std::fflush(stdout);
+    if (const std::string error = recorder.error(); !error.empty()) {
+      std::fprintf(stderr, "evoloco-logger: error: %s\n", error.c_str());
+      return 2;
+    }
     return 0;
   });
 }

@@ -25,11 +25,7 @@ Recorder::Recorder(RecorderOptions options, run_info_t run_info)
       ring_(options_.ring_slots, options_.slot_bytes) {}
 
 Recorder::~Recorder() {
-  try {
-    stop();
-  } catch (...) {
-    // A destructor must not throw; stop() reports errors to callers that call it.
-  }
+  stop();
 }
 
 void Recorder::start(lcm::LCM& lcm) {
@@ -69,8 +65,6 @@ void Recorder::stop() {
   } else {
     writer_loop();  // never started: write what ingest() buffered
   }
-  const std::string err = error();
-  if (!err.empty()) throw std::runtime_error(err);
 }
 
 std::string Recorder::error() const {

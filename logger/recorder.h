@@ -49,7 +49,8 @@ class Recorder {
   void start(lcm::LCM& lcm);
   // Starts only the writer thread (the caller feeds ingest() itself).
   void start_writer();
-  // Stops receiving, writes what is buffered, flushes and closes. Idempotent.
+  // Stops receiving, writes what is buffered, flushes and closes. Idempotent. A write failure
+  // does not throw: check error() afterwards.
   void stop();
 
   // Receive side, one producer thread: filter, statistics, copy into the ring or drop.

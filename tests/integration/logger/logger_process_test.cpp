@@ -377,6 +377,8 @@ TEST_F(LoggerProcess, ProgramsHaveHelpAndNameBadInput) {
   EXPECT_NE(out.find("log.flush_ms"), std::string::npos) << out;
   EXPECT_EQ(run({logger, "--channels.include", "ROBOT_("}, scratch_.path() / "h3.txt", &out), 2);
   EXPECT_NE(out.find("ROBOT_("), std::string::npos) << out;
+  EXPECT_EQ(run({logger, "--out", "/proc/no/such/dir"}, scratch_.path() / "h3b.txt", &out), 2);
+  EXPECT_NE(out.find("/proc/no/such/dir"), std::string::npos) << out;
   EXPECT_EQ(run({tool, "--help"}, scratch_.path() / "h4.txt", &out), 0);
   for (const char* cmd : {"stats", "export", "replay", "verify"}) {
     EXPECT_EQ(run({tool, cmd, "--help"}, scratch_.path() / "h5.txt", &out), 0) << cmd;
