@@ -342,8 +342,10 @@ CheckResult RobotChecker::check_rejection(const std::string& name, int32_t robot
   std::string detail = fmt("counter +%d (need +1)", rise);
   detail += flag_checked ? (flag_ok ? ", CMD_REJECTED flag and reject_text set"
                                     : ", CMD_REJECTED flag or reject_text missing")
-                         : ", flag not observable (the count came late)";
-  detail += applied ? ", APPLIED" : ", not applied";
+                         : ", (rise > 0 ? ",
+      flag not observable(the count came late) " : ",
+      no rejection reported ");
+      detail += applied ? ", APPLIED" : ", not applied";
   if (flag_checked && flag_ok) detail += ": \"" + states_[at].state.reject_text + "\"";
   return {name, pass, detail};
 }
