@@ -340,12 +340,13 @@ CheckResult RobotChecker::check_rejection(const std::string& name, int32_t robot
   }
   const bool pass = rise == 1 && !applied && (!flag_checked || flag_ok);
   std::string detail = fmt("counter +%d (need +1)", rise);
-  detail += flag_checked ? (flag_ok ? ", CMD_REJECTED flag and reject_text set"
-                                    : ", CMD_REJECTED flag or reject_text missing")
-                         : ", (rise > 0 ? ",
-      flag not observable(the count came late) " : ",
-      no rejection reported ");
-      detail += applied ? ", APPLIED" : ", not applied";
+  if (flag_checked) {
+    detail += flag_ok ? ", CMD_REJECTED flag and reject_text set"
+                      : ", CMD_REJECTED flag or reject_text missing";
+  } else {
+    detail += rise > 0 ? ", flag not observable (the count came late)" : ", no rejection reported";
+  }
+  detail += applied ? ", APPLIED" : ", not applied";
   if (flag_checked && flag_ok) detail += ": \"" + states_[at].state.reject_text + "\"";
   return {name, pass, detail};
 }
