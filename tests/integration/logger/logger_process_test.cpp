@@ -87,10 +87,12 @@ class LoggerProcess : public ::testing::Test {
   // one sample of every type. Returns the log file; the logger's output is in logger_out_.
   // It is complete when wait_channel holds wait_count messages in the file.
   fs::path record(const fs::path& dir, std::vector<std::string> logger_args = {},
-                  const std::string& wait_channel = "SAMPLE_TEST_RUN_INFO",
-                  int64_t wait_count = 1) {
+                  const std::string& wait_channel = "SAMPLE_TEST_RUN_INFO", int64_t wait_count = 1,
+                  std::vector<std::string> publisher_args = {}) {
     auto logger = start_logger(dir, logger_args);
-    publish({"--count", "300", "--rate_hz", "1000", "--skip", "100 5 200 2"});
+    std::vector<std::string> args{"--count", "300", "--rate_hz", "1000", "--skip", "100 5 200 2"};
+    args.insert(args.end(), publisher_args.begin(), publisher_args.end());
+    publish(args);
     // The last sample has reached the logger when its file holds it (flush every 100 ms).
     EXPECT_TRUE(testing::eventually(
         [&] {
@@ -113,7 +115,8 @@ class LoggerProcess : public ::testing::Test {
 };
 
 TEST_F(LoggerProcess, RecordsAPublisherProcessAndPrintsStatisticsOnSigterm) {
-  const fs::path log = record(scratch_.path() / "logs");
+  const fs::path simulator_ini = testing::source_path("config/simulator.ini");
+  const fs::path log = record(scratch_.path() / "logs", {"--run.configs", simulator_ini.string()});
   const std::string out = read_text(logger_out_);
   EXPECT_NE(out.find("stopped (Terminated)"), std::string::npos) << out;
   // channel, type, messages, rate, bytes, seq gaps, resets, dropped
@@ -129,6 +132,7 @@ TEST_F(LoggerProcess, RecordsAPublisherProcessAndPrintsStatisticsOnSigterm) {
   EXPECT_EQ(entry(*s.run_info, "robot"), "anymal");
   EXPECT_NE(entry(*s.run_info, "command_line").find("--out"), std::string::npos);
   EXPECT_NE(entry(*s.run_info, "config:evoloco-logger").find("flush_ms"), std::string::npos);
+  EXPECT_EQ(entry(*s.run_info, "config:" + simulator_ini.string()), read_text(simulator_ini));
   // The run info is written again, naming the archive, when the sample archive passes.
   std::vector<run_info_t> infos;
   LogReader r(log);
@@ -158,7 +162,9 @@ TEST_F(LoggerProcess, RecordsAPublisherProcessAndPrintsStatisticsOnSigterm) {
 }
 
 TEST_F(LoggerProcess, ExportDecodesEveryTypeFromARecordedRun) {
-  const fs::path log = record(scratch_.path() / "logs");
+  // Also a 180-cell archive of ~120 KB: LCM fragments it, the logger's slot grows for it.
+  const fs::path log = record(scratch_.path() / "logs", std::vector<std::string>{}, "BIG_ARCHIVE",
+                              1, std::vector<std::string>{"--big_archive", "true"});
   const fs::path csv = scratch_.path() / "csv";
   std::string out;
   ASSERT_EQ(run({testing::bin_path("evoloco-log").string(), "export", log.string(), "--out",
@@ -195,6 +201,10 @@ TEST_F(LoggerProcess, ExportDecodesEveryTypeFromARecordedRun) {
   ASSERT_EQ(cells.rows.size(), 3u);
   EXPECT_EQ(std::strtof(cells.at(1, "params[3]").c_str(), nullptr),
             samples.archive.cells[1].params[3]);
+  const auto big = testing::read_csv(csv / "BIG_ARCHIVE.cells.csv");
+  ASSERT_EQ(big.rows.size(), 180u);
+  EXPECT_EQ(big.at(179, "params[149]"), "179149");
+  EXPECT_EQ(testing::read_csv(csv / "BIG_ARCHIVE.csv").at(0, "archive_id"), "big");
   const auto status = testing::read_csv(csv / "SAMPLE_CONTROLLER_STATUS.csv");
   EXPECT_EQ(status.at(0, "fault_text"), samples.controller_status.fault_text);
 }
@@ -365,6 +375,17 @@ TEST_F(LoggerProcess, ChannelFiltersOfTheLogger) {
   std::vector<std::string> names;
   for (const auto& [c, _] : s.channels.channels()) names.push_back(c);
   EXPECT_EQ(names, (std::vector<std::string>{"EVOLOCO_RUN_INFO", "ROBOT_STATE"}));
+}
+
+TEST_F(LoggerProcess, SigintStopsTheLoggerCleanlyToo) {
+  auto logger = start_logger(scratch_.path() / "logs");
+  logger->signal(SIGINT);
+  EXPECT_EQ(logger->wait_for(5s), 0);
+  EXPECT_NE(read_text(logger_out_).find("stopped (Interrupt)"), std::string::npos)
+      << read_text(logger_out_);
+  const LogSummary s = summarize_log(logs_in(scratch_.path() / "logs").front());
+  EXPECT_FALSE(s.error);
+  EXPECT_TRUE(s.run_info);
 }
 
 TEST_F(LoggerProcess, ProgramsHaveHelpAndNameBadInput) {

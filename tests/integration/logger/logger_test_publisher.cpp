@@ -23,6 +23,8 @@ int main(int argc, char** argv) {
         ("commands", value<bool>()->default_value(true), "publish ROBOT_COMMAND too")           //
         ("samples", value<bool>()->default_value(true), "one message of every type, SAMPLE_*")  //
         ("seed", value<int>()->default_value(1), "seed of the sample values")                   //
+        ("big_archive", value<bool>()->default_value(false),
+         "also an archive of 180 cells x 150 parameters (~120 KB, fragmented) on BIG_ARCHIVE")  //
         ("respond_s", value<double>()->default_value(0),
          "instead: answer every ROBOT_STATE with its pd_hold command for this long (a stand-in "
          "controller for a lockstep simulator)");
@@ -76,6 +78,19 @@ int main(int argc, char** argv) {
         bus.publish_raw("SAMPLE_" + channel, bytes.data(), bytes.size());
         ++samples;
       }
+    }
+    if (cfg.get<bool>("big_archive")) {
+      auto archive = evoloco::testing::make_sample_messages(seed).archive;
+      archive.archive_id = "big";
+      archive.cells.resize(180, archive.cells.front());
+      archive.num_cells = 180;
+      for (size_t c = 0; c < archive.cells.size(); ++c) {
+        archive.cells[c].num_params = 150;
+        archive.cells[c].params.resize(150);
+        for (size_t k = 0; k < 150; ++k)
+          archive.cells[c].params[k] = static_cast<float>(c * 1000 + k);
+      }
+      bus.publish("BIG_ARCHIVE", archive);
     }
     std::printf("published %d states, last seq %lld, %d samples\n", count,
                 static_cast<long long>(seq - 1), samples);
