@@ -3,6 +3,7 @@
 // EVOLOCO_PROGRESS and EVOLOCO_ARCHIVE over LCM.
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
@@ -240,6 +241,9 @@ int main(int argc, char** argv) {
     s.best_fitness = me.coverage() ? me.best_fitness() : 0;
     s.best_distance = me.best_distance();
     s.median_distance = me.median_distance();
+    for (const auto& e : me.cells()) {
+      s.cells_over_1m += e.filled && std::hypot(e.final_x, e.final_y) >= 1.0 ? 1 : 0;
+    }
     s.archive_id = archive->archive_id;
     s.resumed = run.resumed();
     write_summary_json(out / "summary.json", s);

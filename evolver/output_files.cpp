@@ -65,6 +65,7 @@ void write_summary_json(const std::filesystem::path& path, const Summary& s) {
   std::fprintf(f, "  \"best_fitness\": %.6f,\n", s.best_fitness);
   std::fprintf(f, "  \"best_distance\": %.6f,\n", s.best_distance);
   std::fprintf(f, "  \"median_distance\": %.6f,\n", s.median_distance);
+  std::fprintf(f, "  \"cells_over_1m\": %d,\n", s.cells_over_1m);
   std::fprintf(f, "  \"full_coverage_s\": %.3f,\n", c.full_coverage_s);
   std::fprintf(f, "  \"full_coverage_evaluations\": %lld,\n",
                static_cast<long long>(c.full_coverage_evaluations));

@@ -23,6 +23,45 @@ struct Fnv {
     bytes(s.data(), s.size());
   }
 };
+// Walks the LCM layout of archive_t and checks every count against the bytes left, so a
+// corrupt count is an error and never a huge allocation inside the generated decoder.
+// Returns "" when the layout fits, else what is wrong.
+std::string check_layout(const uint8_t* b, size_t size) {
+  size_t at = 8;  // fingerprint
+  auto need = [&](size_t n) { return at + n <= size; };
+  auto i32 = [&](int32_t& v) {
+    if (!need(4)) return false;
+    v = static_cast<int32_t>((uint32_t{b[at]} << 24) | (uint32_t{b[at + 1]} << 16) |
+                             (uint32_t{b[at + 2]} << 8) | uint32_t{b[at + 3]});
+    at += 4;
+    return true;
+  };
+  auto skip = [&](size_t n) {
+    if (!need(n)) return false;
+    at += n;
+    return true;
+  };
+  auto str = [&] {
+    int32_t len = 0;
+    return i32(len) && len >= 1 && skip(static_cast<size_t>(len));
+  };
+  int32_t n = 0;
+  if (!skip(16) || !str() || !str() || !str() || !skip(12) || !str() || !skip(32) || !str()) {
+    return "truncated or corrupt header";
+  }
+  if (!i32(n) || n < 0) return "corrupt cell count";
+  if (static_cast<size_t>(n) > (size - at) / 45) return "cell count beyond the file size";
+  for (int32_t i = 0; i < n; ++i) {
+    int32_t p = 0;
+    if (!skip(41) || !i32(p) || p < 0) return "truncated or corrupt cell " + std::to_string(i);
+    if (static_cast<size_t>(p) > (size - at) / 4) {
+      return "cell " + std::to_string(i) + " parameter count beyond the file size";
+    }
+    at += static_cast<size_t>(p) * 4;
+  }
+  return "";
+}
+
 }  // namespace
 
 std::string compute_archive_id(const archive_t& a) {
@@ -77,6 +116,9 @@ archive_t decode_archive(const void* data, size_t size, const std::string& sourc
   for (int i = 0; i < 8; ++i) fp = (fp << 8) | b[i];
   if (fp != static_cast<uint64_t>(archive_t::getHash())) {
     throw ArchiveError(where + "not an evoloco archive_t (foreign LCM fingerprint)");
+  }
+  if (const std::string bad = check_layout(b, size); !bad.empty()) {
+    throw ArchiveError(where + "truncated or corrupt (" + bad + ")");
   }
   archive_t a;
   int used = -1;

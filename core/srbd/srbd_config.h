@@ -2,6 +2,7 @@
 // The SRBD setup as configuration: sections [robot], [gait], [model], [policy], [episode] and
 // [fitness]. The evolver reads it from its INI file, the controller from the archive's
 // config_text, so both run the same model.
+#include <filesystem>
 #include <string>
 
 #include "core/config/config.h"
@@ -22,6 +23,12 @@ struct SrbdSetup {
 void add_srbd_options(po::options_description& options);
 // Reads and checks the keys; errors name key, value and origin.
 SrbdSetup srbd_setup(const Config& config);
+
+// The setup recorded in an archive's config_text (the evolver's effective INI): keeps only the
+// SRBD sections above; a relative robot.description is resolved against base_dir (default:
+// the project's config/evolver, where the evolver configs live). Errors name the key.
+SrbdSetup srbd_setup_from_text(const std::string& config_text,
+                               const std::filesystem::path& base_dir = {});
 
 // Everything one evaluation needs, built from a setup: the model, the policy runner.
 class SrbdWorld {
