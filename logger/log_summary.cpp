@@ -5,10 +5,10 @@
 
 namespace evoloco {
 
-LogSummary summarize_log(const std::filesystem::path& log) {
+namespace {
+
+void add_file(const std::filesystem::path& log, LogSummary& s) {
   LogReader reader(log);
-  LogSummary s;
-  s.path = log;
   while (auto ev = reader.next()) {
     ++s.events;
     s.channels.add(ev->channel, ev->data, ev->timestamp_us);
@@ -19,15 +19,33 @@ LogSummary summarize_log(const std::filesystem::path& log) {
       }
     }
   }
-  s.valid_bytes = reader.valid_bytes();
-  s.file_size = reader.file_size();
-  s.error = reader.error();
+  s.valid_bytes += reader.valid_bytes();
+  s.file_size += reader.file_size();
+  if (reader.error()) s.error = s.error ? *s.error + "; " + *reader.error() : *reader.error();
+}
+
+}  // namespace
+
+LogSummary summarize_log(const std::filesystem::path& log) {
+  return summarize_logs({log});
+}
+
+LogSummary summarize_logs(const std::vector<std::filesystem::path>& logs) {
+  LogSummary s;
+  s.files = static_cast<int>(logs.size());
+  if (!logs.empty()) s.path = logs.front();
+  for (const auto& log : logs) add_file(log, s);
   return s;
 }
 
 void LogSummary::print(std::FILE* out) const {
-  std::fprintf(out, "log %s: %lld events, %lld bytes\n", path.c_str(),
-               static_cast<long long>(events), static_cast<long long>(file_size));
+  if (files == 1) {
+    std::fprintf(out, "log %s: %lld events, %lld bytes\n", path.c_str(),
+                 static_cast<long long>(events), static_cast<long long>(file_size));
+  } else {
+    std::fprintf(out, "log set of %d files from %s: %lld events, %lld bytes\n", files, path.c_str(),
+                 static_cast<long long>(events), static_cast<long long>(file_size));
+  }
   if (run_info) {
     std::fprintf(out, "run: %s %s", run_info->process.c_str(), run_info->version.c_str());
     for (const char* key : {"hostname", "robot", "archive_id"}) {

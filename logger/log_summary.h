@@ -7,13 +7,15 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "logger/channel_stats.h"
 
 namespace evoloco {
 
 struct LogSummary {
-  std::filesystem::path path;
+  std::filesystem::path path;  // the (first) file
+  int files = 1;               // files summarised together (a rotated set)
   ChannelStatsTable channels;
   int64_t events = 0;
   int64_t valid_bytes = 0;
@@ -25,5 +27,9 @@ struct LogSummary {
 };
 
 LogSummary summarize_log(const std::filesystem::path& log);
+
+// One summary over the files of a rotated set, in the given order: seq gaps are counted across
+// file boundaries; errors of several files are joined with "; ".
+LogSummary summarize_logs(const std::vector<std::filesystem::path>& logs);
 
 }  // namespace evoloco

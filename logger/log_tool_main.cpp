@@ -62,11 +62,15 @@ evoloco::ChannelFilter filter(const Config& cfg) {
 
 int cmd_stats(int argc, const char* const* argv) {
   Config cfg("evoloco-log stats",
-             "summarises an LCM log: per channel messages, rate, bytes, seq "
-             "gaps (messages lost on the bus); duration; run info");
-  add_log_option(cfg);
+             "summarises an LCM log, or the files of a rotated set together (evoloco-log stats "
+             "A-000.lcmlog A-001.lcmlog ...): per channel messages, rate, bytes, seq gaps "
+             "(messages lost on the bus); duration; run info");
+  cfg.options().add_options()("log", value<std::vector<std::string>>()->composing(),
+                              "the LCM log file(s)");
   if (!cfg.parse(argc, argv)) return 0;
-  const auto s = evoloco::summarize_log(log_path(cfg));
+  if (!cfg.has("log")) throw evoloco::ConfigError("evoloco-log stats: no LOG given (see --help)");
+  const auto names = cfg.get<std::vector<std::string>>("log");
+  const auto s = evoloco::summarize_logs({names.begin(), names.end()});
   s.print(stdout);
   return s.error ? 1 : 0;
 }
@@ -181,13 +185,13 @@ int main(int argc, char** argv) {
       return argc < 2 ? 2 : 0;
     }
     const std::string command = argv[1];
-    // argv for the subcommand: "evoloco-log COMMAND" then its options; a bare first argument
-    // is the log file.
+    // argv for the subcommand: "evoloco-log COMMAND" then its options; bare arguments before
+    // the first option are log files (one; several for stats).
     std::vector<std::string> args{"evoloco-log " + command};
+    bool leading = true;
     for (int i = 2; i < argc; ++i) {
-      if (i == 2 && argv[i][0] != '-') {
-        args.push_back("--log");
-      }
+      leading = leading && argv[i][0] != '-';
+      if (leading) args.push_back("--log");
       args.push_back(argv[i]);
     }
     std::vector<const char*> sub;

@@ -364,6 +364,16 @@ TEST_F(LoggerProcess, RotationWritesNumberedFilesEachStartingWithTheRunInfo) {
       states += s.channels.channels().at("ROBOT_STATE").messages;
   }
   EXPECT_EQ(states, 300);
+  // stats over the whole set counts across file boundaries: 300 states, 7 gaps.
+  std::vector<std::string> argv{testing::bin_path("evoloco-log").string(), "stats"};
+  for (const auto& f : files) argv.push_back(f.string());
+  std::string out;
+  EXPECT_EQ(run(argv, scratch_.path() / "stats.txt", &out), 0) << out;
+  EXPECT_NE(out.find("log set of " + std::to_string(files.size()) + " files"), std::string::npos)
+      << out;
+  EXPECT_TRUE(std::regex_search(
+      out, std::regex(R"(ROBOT_STATE +robot_state_t +300 +[0-9.]+ +[0-9]+ +7 +0 )")))
+      << out;
 }
 
 TEST_F(LoggerProcess, ChannelFiltersOfTheLogger) {
