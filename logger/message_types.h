@@ -28,7 +28,7 @@ struct FlatMessage {
 };
 
 struct MessageType {
-  const char* name;     // "evoloco.robot_state_t"
+  const char* name;     // "robot_state_t" (getTypeName())
   int64_t fingerprint;  // getHash() of the generated type
   bool has_header;      // starts with int64 utime, int64 seq
   // Decodes the whole payload (fingerprint included) and flattens it. False when the bytes do

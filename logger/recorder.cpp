@@ -102,6 +102,15 @@ void Recorder::write_one(const MessageRing::Message& m) {
       writer_.update_run_info(run_info_);
     }
   }
+  // Other processes describe themselves on EVOLOCO_RUN_INFO at start: keep their descriptions
+  // in ours, so every later file of a rotated set names them too.
+  if (t && t->fingerprint == run_info_t::getHash()) {
+    run_info_t other;
+    if (other.decode(m.data.data(), 0, static_cast<int>(m.data.size())) >= 0 &&
+        merge_process_run_info(run_info_, other)) {
+      writer_.update_run_info(run_info_);
+    }
+  }
 }
 
 void Recorder::writer_loop() {
@@ -122,7 +131,7 @@ void Recorder::writer_loop() {
         last_flush = Clock::now();
       }
     } catch (const std::exception& e) {
-      // Keep draining the ring so ingest() is not blocked; later messages are lost.
+      // Stop writing; the logger's main loop sees error() and ends the recording.
       std::lock_guard lock(error_mutex_);
       if (error_.empty()) error_ = e.what();
       failed = true;

@@ -51,16 +51,27 @@ run_info_t make_run_info(const std::string& process, int argc, const char* const
   return info;
 }
 
-void set_entry(run_info_t& info, const std::string& key, const std::string& value) {
+bool set_entry(run_info_t& info, const std::string& key, const std::string& value) {
   for (size_t i = 0; i < info.keys.size(); ++i) {
     if (info.keys[i] == key) {
+      if (info.values[i] == value) return false;
       info.values[i] = value;
-      return;
+      return true;
     }
   }
   info.keys.push_back(key);
   info.values.push_back(value);
   info.num_entries = static_cast<int32_t>(info.keys.size());
+  return true;
+}
+
+bool merge_process_run_info(run_info_t& info, const run_info_t& other) {
+  const std::string prefix = (other.process.empty() ? "unknown" : other.process) + "/";
+  bool changed = set_entry(info, prefix + "version", other.version);
+  for (size_t i = 0; i < other.keys.size() && i < other.values.size(); ++i) {
+    changed = set_entry(info, prefix + other.keys[i], other.values[i]) || changed;
+  }
+  return changed;
 }
 
 std::string entry(const run_info_t& info, const std::string& key) {

@@ -18,10 +18,14 @@ std::string evoloco_version();
 // pid, command_line, and versions of LCM, Boost and the compiler.
 run_info_t make_run_info(const std::string& process, int argc, const char* const argv[]);
 
-// Sets key to value, replacing an existing entry of that key.
-void set_entry(run_info_t& info, const std::string& key, const std::string& value);
+// Sets key to value, replacing an existing entry of that key. Returns true when it changed.
+bool set_entry(run_info_t& info, const std::string& key, const std::string& value);
 // The value of key, "" when absent.
 std::string entry(const run_info_t& info, const std::string& key);
+
+// Copies another process's run info into info as "<process>/version" and "<process>/<key>"
+// entries, so a log names every process of the run. Returns true when anything changed.
+bool merge_process_run_info(run_info_t& info, const run_info_t& other);
 
 // Adds "config:<path>" = the file's text. Throws std::runtime_error naming an unreadable file.
 void add_config_file(run_info_t& info, const std::filesystem::path& path);

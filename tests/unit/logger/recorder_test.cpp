@@ -128,3 +128,34 @@ TEST(Recorder, ANewArchiveIdIsRecordedInTheRunInfo) {
 
 }  // namespace
 }  // namespace evoloco
+
+namespace evoloco {
+namespace {
+
+TEST(Recorder, RunInfoOfOtherProcessesIsMergedIntoTheLoggersOwn) {
+  testing::ScratchDir dir("recorder");
+  auto o = options(dir.path());
+  o.writer.rotate_bytes = 4000;
+  Recorder rec(o, info());
+  run_info_t sim{};
+  sim.process = "evoloco-simulator";
+  sim.version = "0.1.0 (git x)";
+  set_entry(sim, "config:config/simulator.ini", "[sim]\nmode = lockstep\n");
+  rec.ingest("EVOLOCO_RUN_INFO", testing::encode(sim), 1);
+  for (int64_t k = 0; k < 10; ++k) {  // enough for a second file
+    rec.ingest("ROBOT_STATE", testing::encode(testing::make_robot_state(k, 1)), k);
+  }
+  rec.stop();
+  ASSERT_GE(rec.files().size(), 2u);
+  LogReader r(rec.files().back());
+  auto first = r.next();
+  ASSERT_TRUE(first);
+  run_info_t i;
+  ASSERT_GT(i.decode(first->data.data(), 0, static_cast<int>(first->data.size())), 0);
+  EXPECT_EQ(i.process, "evoloco-logger");
+  EXPECT_EQ(entry(i, "evoloco-simulator/version"), "0.1.0 (git x)");
+  EXPECT_EQ(entry(i, "evoloco-simulator/config:config/simulator.ini"), "[sim]\nmode = lockstep\n");
+}
+
+}  // namespace
+}  // namespace evoloco
