@@ -119,7 +119,8 @@ int ControllerNode::run(const volatile std::sig_atomic_t& stop) {
       while (bus_.handle_timeout_ms(0) > 0) {
       }
       tick_now = fresh_state_;
-      if (!tick_now && monotonic_ns() - last_state_ns > timeout_ns) {
+      // Stale only once a robot has spoken: start-up order of the processes does not matter.
+      if (!tick_now && have_state_ && monotonic_ns() - last_state_ns > timeout_ns) {
         controller_.tick_stale("no robot state for " +
                                std::to_string((monotonic_ns() - last_state_ns) / 1'000'000) +
                                " ms");

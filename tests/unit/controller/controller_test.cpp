@@ -3,11 +3,9 @@
 
 #include <gtest/gtest.h>
 
-#include <fstream>
-#include <random>
-
 #include "core/archive/archive_file.h"
 #include "simulator/simulator.h"
+#include "tests/support/archive_fixture.h"
 #include "tests/support/subprocess.h"
 
 namespace evoloco {
@@ -29,30 +27,7 @@ ControllerParams params() {
   return p;
 }
 
-// A small archive of random policies with the trot configuration.
-archive_t random_archive() {
-  std::ifstream in(testing::source_path("config/evolver/trot.ini"));
-  archive_t a{};
-  a.config_text = std::string{std::istreambuf_iterator<char>(in), {}};
-  a.robot = "anymal";
-  a.gait = "trot";
-  a.num_inputs = 26;
-  a.num_hidden = 5;
-  a.num_outputs = 12;
-  a.activation = "tanh";
-  a.num_cells = 180;
-  std::mt19937_64 rng(9);
-  std::uniform_real_distribution<float> u(-0.05f, 0.05f);
-  for (int c = 0; c < 180; ++c) {
-    archive_cell_t cell{};
-    cell.filled = c % 2 == 0;
-    cell.num_params = cell.filled ? 207 : 0;
-    for (int k = 0; k < cell.num_params; ++k) cell.params.push_back(u(rng));
-    a.cells.push_back(cell);
-  }
-  set_archive_id(a);
-  return a;
-}
+archive_t random_archive() { return testing::random_trot_archive(); }
 
 struct Rig {
   Rig() : sim(robot(), SimulatorParams{}), ctrl(robot(), params()) { sim.reset(); }

@@ -1,0 +1,155 @@
+// The simulator and the controller as separate processes over udpm LCM, inside a private
+// network namespace: stand up, walk, stop and stand in lockstep; the robot side damps when the
+// controller dies; the controller reports stale state and damps when the robot dies.
+#include <gtest/gtest.h>
+#include <evoloco/controller_status_t.hpp>
+#include <evoloco/policy_select_t.hpp>
+#include <evoloco/robot_state_t.hpp>
+
+#include <csignal>
+#include <fstream>
+#include <functional>
+
+#include "core/archive/archive_file.h"
+#include "core/transport/lcm_bus.h"
+#include "tests/support/archive_fixture.h"
+#include "tests/support/subprocess.h"
+
+namespace evoloco {
+namespace {
+
+using namespace std::chrono_literals;
+using testing::Subprocess;
+
+const std::string kUrl = "udpm://239.255.76.67:7667?ttl=0";
+
+struct Stack {
+  Stack(const std::string& mode, const std::string& tag) : dir("ctrl-" + tag), bus({kUrl, ""}) {
+    save_archive(dir.path() / "archive.lcmbin", testing::random_trot_archive());
+    state_sub =
+        bus.subscribe<robot_state_t>("ROBOT_STATE", [this](const robot_state_t& s, int64_t) {
+          state = s;
+          ++states;
+        });
+    status_sub = bus.subscribe<controller_status_t>("CONTROLLER_STATUS",
+                                                    [this](const controller_status_t& s, int64_t) {
+                                                      status = s;
+                                                      ++statuses;
+                                                    });
+    sim = std::make_unique<Subprocess>(
+        std::vector<std::string>{testing::bin_path("evoloco-simulator").string(), "--config",
+                                 testing::source_path("config/simulator.ini").string(),
+                                 "--sim.mode", mode, "--lcm.url", kUrl},
+        dir.path() / "sim.log");
+    ctrl = std::make_unique<Subprocess>(
+        std::vector<std::string>{testing::bin_path("evoloco-controller").string(), "--config",
+                                 testing::source_path("config/controller.ini").string(),
+                                 "--control.mode", mode, "--lcm.url", kUrl, "--archive",
+                                 (dir.path() / "archive.lcmbin").string(), "--control.stand_up_s",
+                                 "0.5", "--control.auto_stand", "true"},
+        dir.path() / "ctrl.log");
+  }
+  bool wait_for(const std::function<bool()>& pred, std::chrono::milliseconds timeout) {
+    return testing::eventually(
+        [&] {
+          while (bus.handle_timeout_ms(0) > 0) {
+          }
+          bus.handle_timeout_ms(2);
+          return pred();
+        },
+        timeout);
+  }
+  void select(int8_t command, int cell = 0) {
+    policy_select_t m{};
+    m.command = command;
+    m.cell = cell;
+    for (int i = 0; i < 3; ++i) bus.publish("POLICY_SELECT", m);
+  }
+  double sim_time() const { return state.utime * 1e-6; }
+  double height() const { return state.base_pos_world[2]; }
+  std::string logs() const {
+    std::ifstream a(dir.path() / "sim.log"), b(dir.path() / "ctrl.log");
+    return "simulator:\n" + std::string{std::istreambuf_iterator<char>(a), {}} + "\ncontroller:\n" +
+           std::string{std::istreambuf_iterator<char>(b), {}};
+  }
+
+  testing::ScratchDir dir;
+  LcmBus bus;
+  LcmBus::Subscription state_sub, status_sub;
+  robot_state_t state{};
+  controller_status_t status{};
+  int states = 0, statuses = 0;
+  std::unique_ptr<Subprocess> sim, ctrl;
+};
+
+TEST(ControllerProcess, StandsWalksStopsAndStandsInLockstep) {
+  ASSERT_TRUE(testing::udpm_available());
+  Stack s("lockstep", "lockstep");
+  ASSERT_TRUE(s.wait_for([&] { return s.status.mode == controller_status_t::MODE_STAND; }, 30s))
+      << s.logs();
+  const double nominal = 0.497;
+  ASSERT_TRUE(s.wait_for([&] { return s.sim_time() > 1.5; }, 30s));
+  EXPECT_NEAR(s.height(), nominal, 0.03);
+  const double x0 = s.state.base_pos_world[0], t0 = s.sim_time();
+
+  s.select(policy_select_t::COMMAND_WALK, 90);  // cell 90: heading 0 (+x)
+  ASSERT_TRUE(s.wait_for([&] { return s.status.mode == controller_status_t::MODE_WALK; }, 10s))
+      << s.logs();
+  EXPECT_EQ(s.status.active_cell, 90);
+  // Walk for 1 s of robot time: the fixture's policies are small random networks that trot in
+  // place; walking them longer needs an evolved archive (see docs/results.md).
+  ASSERT_TRUE(s.wait_for([&] { return s.sim_time() > t0 + 1.0; }, 30s));
+  EXPECT_EQ(s.status.mode, +controller_status_t::MODE_WALK) << s.logs();
+  EXPECT_FALSE(s.state.flags & robot_state_t::FLAG_FALLEN);
+  EXPECT_GT(s.height(), 0.35);
+  EXPECT_LT(std::abs(s.state.base_pos_world[0] - x0), 0.5);
+
+  s.select(policy_select_t::COMMAND_STOP);
+  ASSERT_TRUE(s.wait_for([&] { return s.status.mode == controller_status_t::MODE_STAND; }, 20s))
+      << s.logs();
+  const double t1 = s.sim_time();
+  ASSERT_TRUE(s.wait_for([&] { return s.sim_time() > t1 + 1.0; }, 30s));
+  EXPECT_EQ(s.status.mode, +controller_status_t::MODE_STAND);
+  EXPECT_GT(s.height(), 0.40);
+  EXPECT_FALSE(s.state.flags & robot_state_t::FLAG_WATCHDOG);
+  EXPECT_EQ(s.state.rejected_out_of_order + s.state.rejected_stale + s.state.rejected_nonfinite +
+                s.state.rejected_size,
+            0);
+  EXPECT_EQ(s.ctrl->stop(), 0);
+  EXPECT_EQ(s.sim->stop(), 0);
+}
+
+TEST(ControllerProcess, KillingTheControllerMidWalkMakesTheRobotDamp) {
+  ASSERT_TRUE(testing::udpm_available());
+  Stack s("real-time", "kill-ctrl");
+  ASSERT_TRUE(s.wait_for([&] { return s.status.mode == controller_status_t::MODE_STAND; }, 30s))
+      << s.logs();
+  s.select(policy_select_t::COMMAND_WALK, 90);
+  ASSERT_TRUE(s.wait_for([&] { return s.status.mode == controller_status_t::MODE_WALK; }, 10s))
+      << s.logs();
+  EXPECT_FALSE(s.state.flags & robot_state_t::FLAG_WATCHDOG);
+  s.ctrl->signal(SIGKILL);
+  EXPECT_TRUE(s.wait_for([&] { return (s.state.flags & robot_state_t::FLAG_WATCHDOG) != 0; }, 5s))
+      << s.logs();
+  EXPECT_EQ(s.sim->stop(), 0);
+}
+
+TEST(ControllerProcess, KillingTheSimulatorMakesTheControllerReportStaleStateAndDamp) {
+  ASSERT_TRUE(testing::udpm_available());
+  Stack s("real-time", "kill-sim");
+  ASSERT_TRUE(s.wait_for([&] { return s.status.mode == controller_status_t::MODE_STAND; }, 30s))
+      << s.logs();
+  s.sim->signal(SIGKILL);
+  EXPECT_TRUE(s.wait_for(
+      [&] {
+        return s.status.mode == controller_status_t::MODE_DAMP &&
+               (s.status.faults & controller_status_t::FAULT_STALE_STATE);
+      },
+      5s))
+      << s.logs();
+  EXPECT_NE(s.status.fault_text.find("no robot state"), std::string::npos) << s.status.fault_text;
+  EXPECT_EQ(s.ctrl->stop(), 0);
+}
+
+}  // namespace
+}  // namespace evoloco

@@ -1,0 +1,13 @@
+#pragma once
+// A small archive for tests: the trot configuration of config/evolver/trot.ini and small random
+// policies in every other cell (seeded). Enough to exercise the controller's modes; not a
+// walking archive.
+#include <evoloco/archive_t.hpp>
+
+#include <cstdint>
+
+namespace evoloco::testing {
+
+archive_t random_trot_archive(uint64_t seed = 9, float weight_range = 0.05f);
+
+}  // namespace evoloco::testing
