@@ -1,0 +1,305 @@
+#include "tools/launch/supervisor.h"
+
+#include <fcntl.h>
+#include <poll.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <time.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cstring>
+
+extern char** environ;
+
+namespace evoloco {
+
+namespace {
+
+constexpr const char* kProgram = "evoloco-launch";
+constexpr int64_t kRestartDelayNs = 500'000'000;
+
+int64_t now_ns() {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
+}
+
+std::string describe(int wstatus) {
+  if (WIFEXITED(wstatus)) return "exit " + std::to_string(WEXITSTATUS(wstatus));
+  if (WIFSIGNALED(wstatus)) {
+    return "signal " + std::to_string(WTERMSIG(wstatus)) + " (" + strsignal(WTERMSIG(wstatus)) +
+           ")";
+  }
+  return "status " + std::to_string(wstatus);
+}
+
+bool clean(int wstatus, bool stopping) {
+  if (WIFEXITED(wstatus) && WEXITSTATUS(wstatus) == 0) return true;
+  // Asked to stop: dying of our SIGTERM (or a JVM's 128 + 15) is clean too.
+  return stopping && ((WIFSIGNALED(wstatus) && WTERMSIG(wstatus) == SIGTERM) ||
+                      (WIFEXITED(wstatus) && WEXITSTATUS(wstatus) == 128 + SIGTERM));
+}
+
+}  // namespace
+
+const char* to_string(ProcessSpec::OnExit on_exit) {
+  switch (on_exit) {
+    case ProcessSpec::OnExit::kStop:
+      return "stop";
+    case ProcessSpec::OnExit::kRestart:
+      return "restart";
+    case ProcessSpec::OnExit::kIgnore:
+      return "ignore";
+  }
+  return "?";
+}
+
+Supervisor::Supervisor(const SupervisorOptions& options) : options_(options) {}
+
+Supervisor::~Supervisor() {
+  for (Child& c : children_) {
+    if (c.pid > 0) {
+      kill(-c.pid, SIGKILL);
+      waitpid(c.pid, nullptr, 0);
+    }
+    if (c.fd >= 0) close(c.fd);
+  }
+}
+
+void Supervisor::add(ProcessSpec spec) {
+  name_width_ = std::max(name_width_, spec.name.size());
+  Child c;
+  c.spec = std::move(spec);
+  children_.push_back(std::move(c));
+}
+
+bool Supervisor::spawn(Child& c) {
+  int fds[2];
+  if (pipe2(fds, O_CLOEXEC) != 0) {
+    std::fprintf(stderr, "%s: %s: pipe: %s\n", kProgram, c.spec.name.c_str(), std::strerror(errno));
+    return false;
+  }
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
+  posix_spawn_file_actions_adddup2(&actions, fds[1], 1);
+  posix_spawn_file_actions_adddup2(&actions, fds[1], 2);
+  posix_spawnattr_t attr;
+  posix_spawnattr_init(&attr);
+  posix_spawnattr_setpgroup(&attr, 0);  // own group: Ctrl-C reaches only the launcher
+  sigset_t defaults;
+  sigemptyset(&defaults);
+  sigaddset(&defaults, SIGINT);
+  sigaddset(&defaults, SIGTERM);
+  sigaddset(&defaults, SIGPIPE);
+  posix_spawnattr_setsigdefault(&attr, &defaults);
+  posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETPGROUP | POSIX_SPAWN_SETSIGDEF);
+  std::vector<char*> argv;
+  for (auto& a : c.spec.argv) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  pid_t pid = -1;
+  const int err = posix_spawn(&pid, argv[0], &actions, &attr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  posix_spawnattr_destroy(&attr);
+  close(fds[1]);
+  if (err != 0) {
+    close(fds[0]);
+    std::fprintf(stderr, "%s: %s: cannot start '%s': %s\n", kProgram, c.spec.name.c_str(), argv[0],
+                 std::strerror(err));
+    return false;
+  }
+  fcntl(fds[0], F_SETFL, O_NONBLOCK);
+  if (c.fd >= 0) close(c.fd);
+  c.fd = fds[0];
+  c.pid = pid;
+  c.started = true;
+  c.restart_at_ns = -1;
+  std::string line;
+  for (const auto& a : c.spec.argv) line += (line.empty() ? "" : " ") + a;
+  std::fprintf(stderr, "%s: started %s (pid %d): %s\n", kProgram, c.spec.name.c_str(), pid,
+               line.c_str());
+  return true;
+}
+
+void Supervisor::emit(const Child& c, const std::string& line) {
+  std::fprintf(options_.out, "%-*s | %s\n", static_cast<int>(name_width_), c.spec.name.c_str(),
+               line.c_str());
+}
+
+void Supervisor::read_output(Child& c, bool flush) {
+  if (c.fd < 0) return;
+  char buf[4096];
+  while (true) {
+    const ssize_t n = read(c.fd, buf, sizeof buf);
+    if (n > 0) {
+      c.partial.append(buf, static_cast<size_t>(n));
+      size_t start = 0;
+      for (size_t nl; (nl = c.partial.find('\n', start)) != std::string::npos; start = nl + 1) {
+        emit(c, c.partial.substr(start, nl - start));
+      }
+      c.partial.erase(0, start);
+      continue;
+    }
+    if (n == 0 || (n < 0 && errno != EINTR && errno != EAGAIN)) {
+      close(c.fd);  // end of file: every writer is gone
+      c.fd = -1;
+      flush = true;
+    }
+    if (n < 0 && errno == EINTR) continue;
+    break;
+  }
+  if (flush && !c.partial.empty()) {
+    emit(c, c.partial);
+    c.partial.clear();
+  }
+  std::fflush(options_.out);
+}
+
+bool Supervisor::reap(bool stopping) {
+  bool end = false;
+  for (Child& c : children_) {
+    if (c.pid <= 0) continue;
+    int wstatus = 0;
+    if (waitpid(c.pid, &wstatus, WNOHANG) != c.pid) continue;
+    read_output(c, true);
+    c.pid = -1;
+    c.last_exit = describe(wstatus);
+    const bool ok = clean(wstatus, stopping);
+    if (stopping) {
+      if (!ok && !c.killed) c.failed = true;
+      continue;
+    }
+    switch (c.spec.on_exit) {
+      case ProcessSpec::OnExit::kStop:
+        c.failed = !ok;
+        std::fprintf(stderr, "%s: %s ended (%s): stopping the others\n", kProgram,
+                     c.spec.name.c_str(), c.last_exit.c_str());
+        end = true;
+        break;
+      case ProcessSpec::OnExit::kRestart:
+        if (c.restarts < c.spec.max_restarts) {
+          ++c.restarts;
+          c.restart_at_ns = now_ns() + kRestartDelayNs;
+          std::fprintf(stderr, "%s: %s ended (%s): restart %d of %d\n", kProgram,
+                       c.spec.name.c_str(), c.last_exit.c_str(), c.restarts, c.spec.max_restarts);
+        } else {
+          c.failed = true;
+          std::fprintf(stderr, "%s: %s ended (%s) after %d restarts: stopping the others\n",
+                       kProgram, c.spec.name.c_str(), c.last_exit.c_str(), c.restarts);
+          end = true;
+        }
+        break;
+      case ProcessSpec::OnExit::kIgnore:
+        c.failed = !ok;
+        std::fprintf(stderr, "%s: %s ended (%s)%s\n", kProgram, c.spec.name.c_str(),
+                     c.last_exit.c_str(), ok ? "" : ": counted as a failure at the end");
+        break;
+    }
+  }
+  return end;
+}
+
+void Supervisor::stop_all() {
+  for (Child& c : children_) {
+    c.restart_at_ns = -1;
+    if (c.pid > 0) kill(-c.pid, SIGTERM);
+  }
+  const int64_t deadline = now_ns() + static_cast<int64_t>(options_.grace_s * 1e9);
+  const auto running = [&] {
+    return std::any_of(children_.begin(), children_.end(),
+                       [](const Child& c) { return c.pid > 0; });
+  };
+  while (running() && now_ns() < deadline) {
+    for (Child& c : children_) read_output(c, false);
+    reap(true);
+    const timespec ts{0, 10'000'000};
+    nanosleep(&ts, nullptr);
+  }
+  for (Child& c : children_) {
+    if (c.pid <= 0) continue;
+    std::fprintf(stderr, "%s: %s did not stop within %.1f s of SIGTERM: SIGKILL\n", kProgram,
+                 c.spec.name.c_str(), options_.grace_s);
+    c.killed = true;
+    kill(-c.pid, SIGKILL);
+    int wstatus = 0;
+    waitpid(c.pid, &wstatus, 0);
+    read_output(c, true);
+    c.pid = -1;
+    c.last_exit = describe(wstatus);
+  }
+  // Output of grandchildren still holding a pipe is not waited for.
+  for (Child& c : children_) {
+    if (c.fd >= 0) {
+      read_output(c, true);
+      if (c.fd >= 0) close(c.fd);
+      c.fd = -1;
+    }
+  }
+}
+
+void Supervisor::summary() const {
+  for (const Child& c : children_) {
+    std::fprintf(stderr, "%s: %-*s %s%s, restarts %d%s\n", kProgram, static_cast<int>(name_width_),
+                 c.spec.name.c_str(), c.started ? "" : "never started",
+                 c.started ? c.last_exit.c_str() : "", c.restarts,
+                 c.killed ? ", KILLED after the grace period" : (c.failed ? ", FAILED" : ""));
+  }
+}
+
+int Supervisor::run(const volatile std::sig_atomic_t& stop) {
+  start_ns_ = now_ns();
+  bool end = false;
+  bool no_start = false;
+  while (!stop && !end) {
+    const int64_t now = now_ns();
+    if (options_.duration_s > 0 &&
+        now - start_ns_ >= static_cast<int64_t>(options_.duration_s * 1e9)) {
+      std::fprintf(stderr, "%s: duration of %.1f s reached: stopping\n", kProgram,
+                   options_.duration_s);
+      break;
+    }
+    // Start what is due (first start after its delay, or a restart).
+    for (Child& c : children_) {
+      if (c.pid > 0) continue;
+      const bool first =
+          !c.started && now - start_ns_ >= static_cast<int64_t>(c.spec.start_delay_s * 1e9);
+      const bool again = c.restart_at_ns >= 0 && now >= c.restart_at_ns;
+      if ((first || again) && !spawn(c)) {
+        c.started = true;
+        c.failed = true;
+        c.last_exit = "not started";
+        no_start = end = true;
+      }
+    }
+    if (end) break;
+    std::vector<pollfd> fds;
+    for (const Child& c : children_) {
+      if (c.fd >= 0) fds.push_back({c.fd, POLLIN, 0});
+    }
+    poll(fds.data(), fds.size(), 20);  // the timeout also paces reaping and restarts
+    for (Child& c : children_) read_output(c, false);
+    end = reap(false);
+    const bool anything_left = std::any_of(children_.begin(), children_.end(), [](const Child& c) {
+      return c.pid > 0 || c.restart_at_ns >= 0 || !c.started;
+    });
+    if (!anything_left) {
+      std::fprintf(stderr, "%s: every process has ended\n", kProgram);
+      end = true;
+    }
+  }
+  if (stop) std::fprintf(stderr, "%s: stop requested: stopping every process\n", kProgram);
+  stop_all();
+  summary();
+  if (no_start) return kLaunchNoStart;
+  if (std::any_of(children_.begin(), children_.end(), [](const Child& c) { return c.killed; })) {
+    return kLaunchUnkillable;
+  }
+  if (std::any_of(children_.begin(), children_.end(), [](const Child& c) { return c.failed; })) {
+    return kLaunchFailed;
+  }
+  return kLaunchOk;
+}
+
+}  // namespace evoloco
