@@ -142,9 +142,14 @@ TEST_F(LoggerProcess, RecordsAPublisherProcessAndPrintsStatisticsOnSigterm) {
     infos.emplace_back();
     infos.back().decode(ev->data.data(), 0, static_cast<int>(ev->data.size()));
   }
-  ASSERT_EQ(infos.size(), 2u);
+  // First the logger's own; then again when the sample archive passed (archive id), and when
+  // the sample run_info_t of process "evoloco-test" passed (merged as evoloco-test/...).
+  ASSERT_EQ(infos.size(), 3u);
   EXPECT_EQ(entry(infos[0], "archive_id"), "");
-  EXPECT_EQ(entry(infos[1], "archive_id"), testing::make_sample_messages(1).archive.archive_id);
+  const auto samples = testing::make_sample_messages(1);
+  EXPECT_EQ(entry(infos[2], "archive_id"), samples.archive.archive_id);
+  EXPECT_EQ(entry(infos[2], "evoloco-test/robot"), "anymal");
+  EXPECT_EQ(entry(infos[2], "evoloco-test/version"), samples.run_info.version);
   const auto& st = s.channels.channels().at("ROBOT_STATE");
   EXPECT_EQ(st.messages, 300);
   EXPECT_EQ(st.seq_gaps, 7);
