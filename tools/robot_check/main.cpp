@@ -44,7 +44,10 @@ int main(int argc, char** argv) {
         "N m s/rad, largest damping gain accepted in watchdog damping")(
         "check.stale_age", po::value<int>()->default_value(1000),
         "states: how old (and how far in the future) the stale test commands are; must exceed "
-        "the robot's allowed age")("check.verbose", po::bool_switch(), "progress on stderr");
+        "the robot's allowed age")(
+        "check.clamp", po::value<bool>()->default_value(true),
+        "check the torque clamp: 20 ms of tau_ff = limit + 10 N m on the first joint")(
+        "check.verbose", po::bool_switch(), "progress on stderr");
     if (!cfg.parse(argc, argv)) return 0;
 
     CheckOptions o;
@@ -61,6 +64,7 @@ int main(int argc, char** argv) {
     o.damping_kd_max = cfg.get_in_range<double>("check.damping_kd_max", 0.0, 1000.0);
     o.stale_age = cfg.get_in_range<int>("check.stale_age", 1, 1'000'000);
     o.verbose = cfg.get<bool>("check.verbose");
+    o.clamp = cfg.get<bool>("check.clamp");
     const std::string robot_file = cfg.get<std::string>("check.robot");
     if (!robot_file.empty()) {
       const RobotModel robot = RobotModel::load(resolve_project_path(robot_file));

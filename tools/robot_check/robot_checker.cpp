@@ -303,6 +303,52 @@ CheckResult RobotChecker::check_rejected_do_not_feed() {
               static_cast<double>(states_[trip].recv_us - sent) * 1e-3)};
 }
 
+CheckResult RobotChecker::check_clamp() {
+  const double limit = o_.effort_limits[0];
+  const double over = limit + 10;
+  const Maker good = [this] { return good_command(); };
+  pump(0.1, good);
+  const size_t i0 = states_.size();
+  const int64_t first = seq_ + 1;
+  pump(0.02, [&] {
+    joint_command_t c = good_command();
+    c.tau_ff[0] = over;
+    return c;
+  });
+  const int64_t last = seq_;
+  pump(0.02, good);
+  last_good_seq_ = seq_;
+  size_t n = 0, ok = 0, acted = 0;
+  double worst = 0;
+  const auto raw = [&](const robot_state_t& at) {
+    return over + o_.kp * (q_des_[0] - at.q[0]) - o_.kd * at.qd[0];
+  };
+  for (size_t i = std::max<size_t>(i0, 1); i < states_.size(); ++i) {
+    const robot_state_t& s = states_[i].state;
+    if (s.last_command_seq < first || s.last_command_seq > last ||
+        (s.flags & robot_state_t::FLAG_WATCHDOG)) {
+      continue;
+    }
+    ++n;
+    // The law before the clamp, at the state the robot used (previous or same).
+    const double raw_prev = raw(states_[i - 1].state), raw_same = raw(s);
+    const double err = std::min(std::abs(s.tau[0] - std::clamp(raw_prev, -limit, limit)),
+                                std::abs(s.tau[0] - std::clamp(raw_same, -limit, limit)));
+    worst = std::max(worst, err);
+    const bool must_clamp = std::min(raw_prev, raw_same) > limit + 1;
+    if (must_clamp) ++acted;
+    if (err <= 0.02 * limit + 0.05 &&
+        (!must_clamp || (s.flags & robot_state_t::FLAG_TORQUE_CLAMPED))) {
+      ++ok;
+    }
+  }
+  return {"torque clamp", n > 0 && ok == n && acted > 0,
+          fmt("tau_ff %.0f N m on %s (limit %.0f N m): %zu of %zu states show the clamped law "
+              "(%zu beyond the limit, TORQUE_CLAMPED set); worst error %.2f N m",
+              over, o_.joint_names.empty() ? "joint 0" : o_.joint_names[0].c_str(), limit, ok, n,
+              acted, worst)};
+}
+
 CheckResult RobotChecker::check_rejection(const std::string& name, int32_t robot_state_t::*counter,
                                           const std::function<void(joint_command_t&)>& spoil) {
   const Maker good = [this] { return good_command(); };
@@ -386,6 +432,10 @@ std::vector<CheckResult> RobotChecker::run() {
   note("watchdog trials");
   for (auto& r : check_watchdog()) rows.push_back(r);
   rows.push_back(check_rejected_do_not_feed());
+  if (o_.clamp && static_cast<int>(o_.effort_limits.size()) == n_ && o_.effort_limits[0] > 0) {
+    note("torque clamp");
+    rows.push_back(check_clamp());
+  }
   note("bad commands");
   rows.push_back(check_rejection("reject stale (old state_seq)", &robot_state_t::rejected_stale,
                                  [this](joint_command_t& c) { c.state_seq -= o_.stale_age; }));

@@ -41,6 +41,7 @@ struct CheckOptions {
   int64_t stale_age = 1000;              // states: a command answering newest - this is stale
   std::vector<std::string> joint_names;  // expected joint order; empty: not checked
   std::vector<double> effort_limits;     // N m per joint, for the clamp in the law; empty: none
+  bool clamp = true;                     // run the torque clamp check (needs effort_limits)
   bool verbose = false;                  // progress lines on stderr
 };
 
@@ -84,6 +85,9 @@ class RobotChecker {
   std::vector<CheckResult> check_stream();
   std::vector<CheckResult> check_watchdog();
   CheckResult check_rejected_do_not_feed();
+  // 20 ms of commands with tau_ff of joint 0 at its limit + 10 N m: tau_0 must follow the law
+  // clamped to the limit, with FLAG_TORQUE_CLAMPED set while the clamp acts.
+  CheckResult check_clamp();
   // Sends one spoiled good command (tau_ff + 3 N m, then spoil) between good ones and checks
   // that counter rises by one, FLAG_CMD_REJECTED and reject_text show it and it is not applied.
   CheckResult check_rejection(const std::string& name, int32_t robot_state_t::*counter,

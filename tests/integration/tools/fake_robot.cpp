@@ -2,7 +2,7 @@
 // joints still, publishes ROBOT_STATE at 1 kHz and applies and validates ROBOT_COMMAND as the
 // contract says, unless told to break one clause:
 //   fake-robot SUFFIX FLAW     FLAW: none | no-watchdog | accept-out-of-order |
-//                                    accept-nonfinite | repeat-seq
+//                                    accept-nonfinite | repeat-seq | no-clamp
 // With none it must pass the checker (so a failure with a flaw is the flaw's doing).
 #include <time.h>
 #include <evoloco/joint_command_t.hpp>
@@ -47,7 +47,7 @@ int main(int argc, char** argv) {
   }
   const std::string flaw = argv[3];
   if (flaw != "none" && flaw != "no-watchdog" && flaw != "accept-out-of-order" &&
-      flaw != "accept-nonfinite" && flaw != "repeat-seq") {
+      flaw != "accept-nonfinite" && flaw != "repeat-seq" && flaw != "no-clamp") {
     std::fprintf(stderr, "fake-robot: unknown flaw '%s'\n", flaw.c_str());
     return 2;
   }
@@ -137,6 +137,16 @@ int main(int argc, char** argv) {
                      : in_force.tau_ff[i] + in_force.kp[i] * (in_force.q_des[i] - s.q[i]) +
                            in_force.kd[i] * (in_force.qd_des[i] - s.qd[i]);
     }
+    bool clamped = false;
+    for (int i = 0; i < n && flaw != "no-clamp"; ++i) {
+      const double limit = robot.joints()[i].effort_limit;
+      if (limit > 0 && std::abs(s.tau[i]) > limit) {
+        s.tau[i] = std::copysign(limit, s.tau[i]);
+        clamped = true;
+      }
+    }
+    s.flags = clamped ? (s.flags | robot_state_t::FLAG_TORQUE_CLAMPED)
+                      : (s.flags & ~robot_state_t::FLAG_TORQUE_CLAMPED);
     s.flags = tripped ? (s.flags | robot_state_t::FLAG_WATCHDOG)
                       : (s.flags & ~robot_state_t::FLAG_WATCHDOG);
     // repeat-seq: every 100th state is published twice with the same seq.

@@ -54,7 +54,7 @@ TEST(RobotCheck, TheSimulatorIsConformant) {
                  dir.path() / "sim.txt");
   const CheckRun run = run_checker(dir, "_rcsim");
   EXPECT_EQ(run.status, 0) << run.output;
-  EXPECT_NE(run.output.find("CONFORMANT: 17 checks, 0 failed"), std::string::npos) << run.output;
+  EXPECT_NE(run.output.find("CONFORMANT: 18 checks, 0 failed"), std::string::npos) << run.output;
   EXPECT_EQ(run.output.find("FAIL"), std::string::npos) << run.output;
   EXPECT_EQ(sim.stop(), 0) << read_text(dir.path() / "sim.txt");
 }
@@ -97,17 +97,17 @@ TEST_P(FakeRobotCheck, OnlyTheBrokenClauseFails) {
   EXPECT_EQ(robot.stop(), 0);
 }
 
-INSTANTIATE_TEST_SUITE_P(Flaws, FakeRobotCheck,
-                         ::testing::Values(Flaw{"none", ""}, Flaw{"no-watchdog", "watchdog trips"},
-                                           Flaw{"accept-out-of-order", "reject out-of-order"},
-                                           Flaw{"accept-nonfinite",
-                                                "reject non-finite (NaN tau_ff)"},
-                                           Flaw{"repeat-seq", "state seq order"}),
-                         [](const ::testing::TestParamInfo<Flaw>& info) {
-                           std::string n = info.param.name;
-                           for (char& c : n) c = c == '-' ? '_' : c;
-                           return n;
-                         });
+INSTANTIATE_TEST_SUITE_P(
+    Flaws, FakeRobotCheck,
+    ::testing::Values(Flaw{"none", ""}, Flaw{"no-watchdog", "watchdog trips"},
+                      Flaw{"accept-out-of-order", "reject out-of-order"},
+                      Flaw{"accept-nonfinite", "reject non-finite (NaN tau_ff)"},
+                      Flaw{"repeat-seq", "state seq order"}, Flaw{"no-clamp", "torque clamp"}),
+    [](const ::testing::TestParamInfo<Flaw>& info) {
+      std::string n = info.param.name;
+      for (char& c : n) c = c == '-' ? '_' : c;
+      return n;
+    });
 
 }  // namespace
 }  // namespace evoloco
