@@ -50,6 +50,26 @@ void PolicyRunner::forces_from_outputs(const SrbdState& s, std::span<const doubl
     const Eigen::Vector3d omega_world = s.R_world_body * s.omega_body;
     tau_xy = -mapping_.attitude_kp * tilt.head<2>() - mapping_.attitude_kd * omega_world.head<2>();
   }
+  // Vertical share: shift load between stance feet (sum zero) for as much of tau_xy as they can
+  // give, regularised least squares; the rest goes through tangential forces below.
+  std::array<double, kMaxFeet> dfz_att{};
+  if (mapping_.attitude_vertical && n_stance > 0 && !tau_xy.isZero()) {
+    Eigen::Matrix<double, 3, kMaxFeet> A = Eigen::Matrix<double, 3, kMaxFeet>::Zero();
+    for (int i = 0; i < model_.num_feet(); ++i) {
+      if (!s.feet[i].stance) continue;
+      const Eigen::Vector3d r = s.feet[i].position_world - s.p_world;
+      A.col(i) << r.y(), -r.x(), 1.0;  // torque (r_y f, -r_x f) and the sum of the forces
+    }
+    const Eigen::Matrix3d AAt = A * A.transpose() + 0.01 * Eigen::Matrix3d::Identity();
+    const Eigen::Vector3d b(tau_xy.x(), tau_xy.y(), 0.0);
+    const Eigen::Matrix<double, kMaxFeet, 1> df = A.transpose() * AAt.ldlt().solve(b);
+    Eigen::Vector2d given = Eigen::Vector2d::Zero();
+    for (int i = 0; i < model_.num_feet(); ++i) {
+      dfz_att[i] = df[i];
+      given += df[i] * A.col(i).head<2>();
+    }
+    tau_xy -= given;
+  }
   double tau_z = 0, r2_sum = 0;  // yaw-rate damper
   if (mapping_.yaw_kd > 0 && n_stance > 0) {
     tau_z = -mapping_.yaw_kd * (s.R_world_body * s.omega_body).z();
@@ -76,7 +96,7 @@ void PolicyRunner::forces_from_outputs(const SrbdState& s, std::span<const doubl
       const double h = std::max(0.1, s.p_world.z() - s.feet[i].position_world.z());
       wanted[i].x() += -tau_xy.y() / (n_stance * h);
       wanted[i].y() += tau_xy.x() / (n_stance * h);
-      wanted[i].z() += dfz;
+      wanted[i].z() += dfz + dfz_att[i];
       if (r2_sum > 1e-6) {
         const Eigen::Vector3d r = s.feet[i].position_world - s.p_world;
         wanted[i].x() += -tau_z * r.y() / r2_sum;

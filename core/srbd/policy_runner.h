@@ -26,13 +26,14 @@
 namespace evoloco {
 
 struct ForceMapping {
-  double residual = 0.5;          // normal force range F0 (1 +- residual)
-  double tangential_ratio = 0.3;  // tangential up to this times mu times normal
-  double attitude_kp = 0.0;       // N m / rad, roll/pitch stabiliser (0: off)
-  double attitude_kd = 0.0;       // N m s / rad
-  double yaw_kd = 0.0;            // N m s / rad, yaw-rate damper (0: off)
-  double height_kp = 0.0;         // 1/s^2, height stabiliser (0: off)
-  double height_kd = 0.0;         // 1/s
+  double residual = 0.5;           // normal force range F0 (1 +- residual)
+  double tangential_ratio = 0.3;   // tangential up to this times mu times normal
+  double attitude_kp = 0.0;        // N m / rad, roll/pitch stabiliser (0: off)
+  double attitude_kd = 0.0;        // N m s / rad
+  bool attitude_vertical = false;  // first by shifting normal force between stance feet
+  double yaw_kd = 0.0;             // N m s / rad, yaw-rate damper (0: off)
+  double height_kp = 0.0;          // 1/s^2, height stabiliser (0: off)
+  double height_kd = 0.0;          // 1/s
 };
 
 class PolicyRunner {

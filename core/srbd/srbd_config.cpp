@@ -40,6 +40,8 @@ void add_srbd_options(po::options_description& o) {
       "policy.attitude_kp", po::value<double>()->default_value(0.0),
       "N m/rad, fixed roll/pitch stabiliser under the network (0: off, the paper's policy)")(
       "policy.attitude_kd", po::value<double>()->default_value(0.0), "N m s/rad")(
+      "policy.attitude_vertical", po::value<bool>()->default_value(false),
+      "stabiliser torque first by shifting normal force between stance feet")(
       "policy.yaw_kd", po::value<double>()->default_value(0.0),
       "N m s/rad, fixed yaw-rate damper under the network (0: off)")(
       "policy.height_kp", po::value<double>()->default_value(0.0),
@@ -103,6 +105,7 @@ SrbdSetup srbd_setup(const Config& c) {
   s.mapping.tangential_ratio = c.get_in_range<double>("policy.tangential_ratio", 0.0, 1.0);
   s.mapping.attitude_kp = c.get_in_range<double>("policy.attitude_kp", 0.0, 1e5);
   s.mapping.attitude_kd = c.get_in_range<double>("policy.attitude_kd", 0.0, 1e5);
+  s.mapping.attitude_vertical = c.get<bool>("policy.attitude_vertical");
   s.mapping.yaw_kd = c.get_in_range<double>("policy.yaw_kd", 0.0, 1e5);
   s.mapping.height_kp = c.get_in_range<double>("policy.height_kp", 0.0, 1e5);
   s.mapping.height_kd = c.get_in_range<double>("policy.height_kd", 0.0, 1e5);

@@ -18,7 +18,14 @@ SrbdSetup short_setup() {
   SrbdSetup s;
   s.robot_file = resolve_project_path("config/robots/anymal.ini").string();
   s.gait = Gait::trot();
-  s.mapping = {0.5, 0.3, 300, 50, 20, 25, 10};
+  s.mapping = {.residual = 0.5,
+               .tangential_ratio = 0.15,
+               .attitude_kp = 300,
+               .attitude_kd = 50,
+               .attitude_vertical = true,
+               .yaw_kd = 20,
+               .height_kp = 25,
+               .height_kd = 10};
   s.rules.steps = 150;  // short episodes keep the test fast
   s.rules.on_fall = ViolationRule::terminate;
   return s;

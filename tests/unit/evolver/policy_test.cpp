@@ -64,5 +64,40 @@ TEST(PolicyRunner, InputsAndGravityCompensatingForces) {
   EXPECT_NEAR(f[0].y(), 0.3 * 1.5 * f0, 1e-9);
 }
 
+TEST(PolicyRunner, AttitudeStabiliserShiftsLoadThenPushesTangentially) {
+  const auto robot = RobotModel::load(resolve_project_path("config/robots/anymal.ini"));
+  for (const Gait& gait : {Gait::jump(), Gait::trot()}) {
+    SrbdModel model(SrbdModelParameters::from_robot(robot.srbd_parameters(), {}), gait);
+    ForceMapping m;
+    m.attitude_kp = 300;
+    m.attitude_vertical = true;
+    PolicyRunner runner(model, m);
+    SrbdState s = model.initial_state();  // jump: 4 feet in stance; trot: one diagonal pair
+    s.R_world_body = so3_exp(Eigen::Vector3d(0.1, -0.05, 0));
+    std::vector<double> out(12, 0.0);
+    FootForces f;
+    runner.forces_from_outputs(s, out, f);
+    const Eigen::Vector3d tilt = Eigen::Vector3d::UnitZ().cross(s.R_world_body.col(2));
+    const Eigen::Vector2d want = -300 * tilt.head<2>();
+    Eigen::Vector3d torque = Eigen::Vector3d::Zero(), total = Eigen::Vector3d::Zero();
+    double sum_dfz = 0;
+    int stance = 0;
+    for (int i = 0; i < 4; ++i) {
+      if (!s.feet[i].stance) continue;
+      ++stance;
+      const Eigen::Vector3d df = f[i] - Eigen::Vector3d(0, 0, runner.baseline_normal_force());
+      torque += (s.feet[i].position_world - s.p_world).cross(df);
+      total += df;
+      sum_dfz += df.z();
+    }
+    EXPECT_NEAR(sum_dfz, 0.0, 1e-9) << gait.name << ": load shift changes the total";
+    EXPECT_NEAR(torque.x(), want.x(), 0.02 * want.norm()) << gait.name;
+    EXPECT_NEAR(torque.y(), want.y(), 0.02 * want.norm()) << gait.name;
+    if (stance == 4) {  // four feet: almost all by load shifting, little tangential push
+      EXPECT_LT(total.head<2>().norm(), 0.05 * want.norm() / 0.46) << gait.name;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace evoloco
