@@ -47,8 +47,8 @@ int main(int argc, char** argv) {
     }
     evoloco::LcmBus bus(evoloco::bus_options(cfg));
     const int repeat = cfg.get_in_range<int>("repeat", 1, 100);
-    msg.seq = evoloco::wall_utime();  // a fresh seq per invocation; repeats share it
     for (int i = 0; i < repeat; ++i) {
+      msg.seq = i;  // each invocation is a new publisher: its seq starts at 0
       msg.utime = evoloco::wall_utime();
       bus.publish("POLICY_SELECT", msg);
       if (i + 1 < repeat) std::this_thread::sleep_for(std::chrono::milliseconds(20));
