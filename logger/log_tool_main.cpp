@@ -10,9 +10,13 @@
 #include <atomic>
 #include <cstdio>
 #include <cstring>
+#include <fstream>
+#include <memory>
 #include <string>
 #include <vector>
 
+#include "controller/controller_options.h"
+#include "core/archive/archive_file.h"
 #include "core/config/config.h"
 #include "core/robot/robot_model.h"
 #include "core/transport/lcm_bus.h"
@@ -132,12 +136,19 @@ int cmd_verify(int argc, const char* const* argv) {
   Config cfg("evoloco-log verify",
              "feeds the logged ROBOT_STATE stream to a command producer and compares what it "
              "computes with the logged ROBOT_COMMAND (paired by state_seq), reporting the first "
-             "difference. Producers: pd_hold (joint PD to the robot's nominal stance, "
-             "logger/pd_hold_producer.h). The controller producer comes with the controller "
-             "library.");
+             "difference. Producers: controller (the controller library, configured by "
+             "--controller_config and fed the logged POLICY_SELECT and EVOLOCO_ARCHIVE events; "
+             "a lockstep run is reproduced exactly), pd_hold (joint PD to the robot's nominal "
+             "stance, logger/pd_hold_producer.h).");
   add_log_option(cfg);
-  cfg.options().add_options()                                                           //
-      ("producer", value<std::string>()->default_value("pd_hold"), "command producer")  //
+  cfg.options().add_options()  //
+      ("producer", value<std::string>()->default_value("pd_hold"),
+       "command producer: controller or pd_hold")  //
+      ("controller_config", value<std::string>()->default_value("config/controller.ini"),
+       "controller producer: the controller's config file as used in the run")  //
+      ("archive", value<std::string>()->default_value(""),
+       "controller producer: archive file loaded at start (as --archive of the run); "
+       "EVOLOCO_ARCHIVE events in the log are applied too")  //
       ("robot", value<std::string>()->default_value("config/robots/anymal.ini"),
        "robot description (pd_hold holds its nominal stance)")                              //
       ("kp", value<double>()->default_value(80.0), "pd_hold stiffness, N m/rad")            //
@@ -149,22 +160,77 @@ int cmd_verify(int argc, const char* const* argv) {
       ("command_channel", value<std::string>()->default_value("ROBOT_COMMAND"), "");
   if (!cfg.parse(argc, argv)) return 0;
   const auto producer_name = cfg.get<std::string>("producer");
-  if (producer_name != "pd_hold") {
-    cfg.fail("producer",
-             "is not a known producer (known: pd_hold; the controller producer "
-             "arrives with the controller library)");
+  evoloco::CommandProducer producer;
+  std::unique_ptr<evoloco::RobotModel> robot;
+  std::unique_ptr<evoloco::Controller> controller;
+  evoloco::PdHoldParams params;
+  if (producer_name == "controller") {
+    // The controller exactly as the process builds it from its config file.
+    const auto file = evoloco::resolve_project_path(cfg.get_path("controller_config"));
+    std::ifstream in(file);
+    if (!in) cfg.fail("controller_config", "cannot be read");
+    const std::string text{std::istreambuf_iterator<char>(in), {}};
+    evoloco::Config ccfg("evoloco-log verify", "controller configuration");
+    evoloco::add_controller_options(ccfg.options());
+    ccfg.options().add_options()("robot.file",
+                                 value<std::string>()->default_value("config/robots/anymal.ini"),
+                                 "")("control.auto_stand", value<bool>()->default_value(false), "");
+    ccfg.parse_ini_text(text, file.string());
+    std::filesystem::path robot_file = ccfg.get<std::string>("robot.file");
+    if (robot_file.is_relative()) {
+      const auto beside = file.parent_path() / robot_file;
+      robot_file =
+          std::filesystem::exists(beside) ? beside : evoloco::resolve_project_path(robot_file);
+    }
+    robot = std::make_unique<evoloco::RobotModel>(evoloco::RobotModel::load(robot_file));
+    controller = std::make_unique<evoloco::Controller>(
+        *robot, evoloco::controller_params(ccfg, *robot, robot_file.string()));
+    if (const auto a = cfg.get<std::string>("archive"); !a.empty()) {
+      controller->set_archive(evoloco::load_archive(cfg.get_path("archive")));
+    }
+    if (ccfg.get<bool>("control.auto_stand")) {
+      evoloco::policy_select_t stand{};
+      stand.command = evoloco::policy_select_t::COMMAND_STAND;
+      controller->request(stand);
+    }
+    // A lockstep robot re-sends a state nobody answered yet (e.g. before the controller was
+    // up): the controller ticks once per state seq, so repeats are not fed again.
+    producer.command_for =
+        [&, last_seq = int64_t{-1}](
+            const evoloco::robot_state_t& s) mutable -> std::optional<evoloco::joint_command_t> {
+      if (s.seq == last_seq) return std::nullopt;
+      last_seq = s.seq;
+      return controller->tick(s);
+    };
+    producer.observe = [&](const evoloco::LogEventView& e) {
+      if (e.channel == "POLICY_SELECT") {
+        evoloco::policy_select_t m;
+        if (m.decode(e.data.data(), 0, static_cast<int>(e.data.size())) >= 0)
+          controller->request(m);
+      } else if (e.channel == "EVOLOCO_ARCHIVE") {
+        try {
+          const auto a = evoloco::decode_archive(e.data.data(), e.data.size(), "logged archive");
+          if (!controller->archive() || controller->archive()->archive_id != a.archive_id) {
+            controller->set_archive(a);
+          }
+        } catch (const std::exception&) {
+          // The process ignored it too (it reports and carries on).
+        }
+      }
+    };
+  } else if (producer_name == "pd_hold") {
+    robot = std::make_unique<evoloco::RobotModel>(
+        evoloco::RobotModel::load(evoloco::resolve_project_path(cfg.get_path("robot"))));
+    const auto& nominal = robot->nominal_q();
+    params = {std::vector<double>(nominal.data(), nominal.data() + nominal.size()),
+              cfg.get<double>("kp"), cfg.get<double>("kd")};
+    producer.command_for =
+        [&](const evoloco::robot_state_t& s) -> std::optional<evoloco::joint_command_t> {
+      return evoloco::pd_hold_command(s, params);
+    };
+  } else {
+    cfg.fail("producer", "is not a known producer (known: controller, pd_hold)");
   }
-  const auto robot =
-      evoloco::RobotModel::load(evoloco::resolve_project_path(cfg.get_path("robot")));
-  const auto& nominal = robot.nominal_q();
-  evoloco::PdHoldParams params{std::vector<double>(nominal.data(), nominal.data() + nominal.size()),
-                               cfg.get<double>("kp"), cfg.get<double>("kd")};
-  evoloco::CommandProducer producer{
-      .command_for =
-          [&](const evoloco::robot_state_t& s) -> std::optional<evoloco::joint_command_t> {
-        return evoloco::pd_hold_command(s, params);
-      },
-      .observe = {}};
   evoloco::VerifyOptions options;
   options.state_channel = cfg.get<std::string>("state_channel");
   options.command_channel = cfg.get<std::string>("command_channel");

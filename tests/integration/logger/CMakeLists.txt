@@ -17,3 +17,9 @@ if(TARGET evoloco-simulator)
     EVOLOCO_SIMULATOR="$<TARGET_FILE:evoloco-simulator>")
   add_dependencies(logger_process_test evoloco-simulator)
 endif()
+# With the controller too: a recorded lockstep run that the controller producer reproduces.
+if(TARGET evoloco-simulator AND TARGET evoloco-controller)
+  target_compile_definitions(logger_process_test PRIVATE
+    EVOLOCO_CONTROLLER="$<TARGET_FILE:evoloco-controller>")
+  add_dependencies(logger_process_test evoloco-controller)
+endif()

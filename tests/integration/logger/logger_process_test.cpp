@@ -2,6 +2,7 @@
 // publisher process sends states with seq jumps, commands and one message of every type.
 #include <gtest/gtest.h>
 #include <signal.h>
+#include <evoloco/policy_select_t.hpp>
 #include <lcm/lcm-cpp.hpp>
 
 #include <atomic>
@@ -11,10 +12,12 @@
 #include <sstream>
 #include <thread>
 
+#include "core/archive/archive_file.h"
 #include "core/transport/lcm_bus.h"
 #include "logger/log_reader.h"
 #include "logger/log_summary.h"
 #include "logger/run_info.h"
+#include "tests/support/archive_fixture.h"
 #include "tests/support/subprocess.h"
 #include "tests/unit/logger/csv_file.h"
 #include "tests/unit/logger/sample_messages.h"
@@ -491,6 +494,66 @@ TEST_F(LoggerProcess, RecordsALockstepSimulatorRunThatVerifyReproduces) {
   EXPECT_EQ(csv.rows.size(), static_cast<size_t>(states.messages));
   EXPECT_EQ(csv.at(0, "joint_names[0]"), "LF_HAA");
 }
+#ifdef EVOLOCO_CONTROLLER
+// The controller re-run on a recorded lockstep run of the real simulator and controller:
+// stand-up, stand and a walk, every command reproduced exactly by `evoloco-log verify
+// --producer controller`.
+TEST_F(LoggerProcess, VerifyReproducesTheRealControllerOnALockstepRun) {
+  const fs::path dir = scratch_.path() / "logs";
+  const fs::path archive = scratch_.path() / "archive.lcmbin";
+  save_archive(archive, testing::random_trot_archive());
+  // The controller's configuration as one file, so the run and verify read the same one.
+  std::string text = read_text(testing::source_path("config/controller.ini"));
+  text = std::regex_replace(text, std::regex("file = robots/anymal.ini"),
+                            "file = " + testing::source_path("config/robots/anymal.ini").string());
+  text = std::regex_replace(text, std::regex("mode = real-time"), "mode = lockstep");
+  text = std::regex_replace(text, std::regex("stand_up_s = 1.5"), "stand_up_s = 0.3");
+  text = std::regex_replace(text, std::regex("auto_stand = false"), "auto_stand = true");
+  const fs::path config = scratch_.path() / "controller.ini";
+  std::ofstream(config) << text;
+  auto logger = start_logger(dir);
+  Subprocess controller(
+      {EVOLOCO_CONTROLLER, "--config", config.string(), "--archive", archive.string()},
+      scratch_.path() / "controller.txt");
+  Subprocess simulator({EVOLOCO_SIMULATOR, "--sim.mode", "lockstep", "--sim.duration", "2.0"},
+                       scratch_.path() / "simulator.txt");
+  const fs::path ctrl_log = scratch_.path() / "controller.txt";
+  ASSERT_TRUE(testing::eventually(
+      [&] { return read_text(ctrl_log).find("mode stand\n") != std::string::npos; }, 30s))
+      << read_text(ctrl_log);
+  LcmBus bus({"udpm://239.255.76.67:7667?ttl=0", ""});
+  policy_select_t walk{};
+  walk.command = policy_select_t::COMMAND_WALK;
+  walk.cell = 90;
+  bus.publish("POLICY_SELECT", walk);
+  ASSERT_EQ(simulator.wait_for(60s).value_or(-1), 0)
+      << read_text(scratch_.path() / "simulator.txt");
+  controller.stop();
+  ASSERT_TRUE(testing::eventually(
+      [&] {
+        const auto files = logs_in(dir);
+        return !files.empty() &&
+               summarize_log(files.front()).channels.channels().count("ROBOT_COMMAND") &&
+               summarize_log(files.front()).channels.channels().at("ROBOT_COMMAND").messages >=
+                   1900;
+      },
+      10s));
+  EXPECT_EQ(logger->stop(5s), 0);
+  const fs::path log = logs_in(dir).front();
+  const std::string ctrl_out = read_text(scratch_.path() / "controller.txt");
+  EXPECT_NE(ctrl_out.find("mode walk"), std::string::npos) << ctrl_out;
+  std::string out;
+  EXPECT_EQ(
+      run({testing::bin_path("evoloco-log").string(), "verify", log.string(), "--producer",
+           "controller", "--controller_config", config.string(), "--archive", archive.string()},
+          scratch_.path() / "verify.txt", &out),
+      0)
+      << out << ctrl_out;
+  EXPECT_TRUE(
+      std::regex_search(out, std::regex(R"(([0-9]+) compared, \1 equal, 0 missing, 0 unexpected)")))
+      << out;
+}
+#endif
 #endif
 
 }  // namespace
