@@ -103,21 +103,26 @@ void Wbik::task_jacobian(const BasePose& base, const Eigen::VectorXd& q, QpMatri
   }
 }
 
-void Wbik::solve_velocity(const BasePose& base, const Eigen::VectorXd& q,
-                          const Eigen::Vector3d& base_vel_world,
-                          const Eigen::Vector3d& base_angvel_world,
-                          const std::array<Eigen::Vector3d, kMaxWbikLegs>& foot_vel_world,
-                          Eigen::VectorXd& qd) {
+void Wbik::build_qp(const BasePose& base, const Eigen::VectorXd& q) {
   task_jacobian(base, q, H_);
-  b_.segment<3>(0) = base_vel_world;
-  b_.segment<3>(3) = base_angvel_world;
-  for (int i = 0; i < num_legs_; ++i) b_.segment<3>(6 + 3 * i) = foot_vel_world[i];
+  // G = H' W H + damping, g = -H' W b; the base variables are unbounded.
   G_.noalias() = H_.transpose() * w_.asDiagonal() * H_;
   G_.diagonal().array() += options_.damping;
   g_.noalias() = -(H_.transpose() * w_.asDiagonal() * b_);
   const double inf = std::numeric_limits<double>::infinity();
   lo_.head<6>().setConstant(-inf);
   hi_.head<6>().setConstant(inf);
+}
+
+void Wbik::solve_velocity(const BasePose& base, const Eigen::VectorXd& q,
+                          const Eigen::Vector3d& base_vel_world,
+                          const Eigen::Vector3d& base_angvel_world,
+                          const std::array<Eigen::Vector3d, kMaxWbikLegs>& foot_vel_world,
+                          Eigen::VectorXd& qd) {
+  b_.segment<3>(0) = base_vel_world;
+  b_.segment<3>(3) = base_angvel_world;
+  for (int i = 0; i < num_legs_; ++i) b_.segment<3>(6 + 3 * i) = foot_vel_world[i];
+  build_qp(base, q);
   for (int j = 0; j < num_joints_; ++j) {
     lo_[6 + j] = -v_max_[j];
     hi_[6 + j] = v_max_[j];
@@ -157,14 +162,7 @@ WbikResult Wbik::solve(const WbikTargets& targets, BasePose& base, Eigen::Vector
       if (norm > options_.max_task_step) e *= options_.max_task_step / norm;
     }
     b_ *= options_.gain;
-    task_jacobian(base, q, H_);
-    // G = H' W H + damping, g = -H' W b.
-    G_.noalias() = H_.transpose() * w_.asDiagonal() * H_;
-    G_.diagonal().array() += options_.damping;
-    g_.noalias() = -(H_.transpose() * w_.asDiagonal() * b_);
-    const double inf = std::numeric_limits<double>::infinity();
-    lo_.head<6>().setConstant(-inf);
-    hi_.head<6>().setConstant(inf);
+    build_qp(base, q);
     for (int j = 0; j < num_joints_; ++j) {
       lo_[6 + j] = std::max(q_lo_[j] - q[j], q_start[j] - v_max_[j] * dt - q[j]);
       hi_[6 + j] = std::min(q_hi_[j] - q[j], q_start[j] + v_max_[j] * dt - q[j]);

@@ -89,6 +89,8 @@ class Wbik {
     std::vector<int> joints;
   };
   void load_leg(int leg, const Eigen::VectorXd& q);
+  // H_, G_, g_ and the base bounds for the task targets in b_ at (base, q).
+  void build_qp(const BasePose& base, const Eigen::VectorXd& q);
 
   const RobotModel& robot_;
   WbikOptions options_;
