@@ -146,11 +146,11 @@ void Config::parse_ini_text(const std::string& text, const std::string& source,
   for (const auto& o : overrides) argv.push_back(o.c_str());
   po::parsed_options cmdline(&options_);
   try {
-    cmdline = po::command_line_parser(static_cast<int>(argv.size()), argv.data())
-                  .options(options_)
-                  .style(po::command_line_style::default_style &
-                         ~po::command_line_style::allow_guessing)
-                  .run();
+    cmdline =
+        po::command_line_parser(static_cast<int>(argv.size()), argv.data())
+            .options(options_)
+            .style(po::command_line_style::default_style & ~po::command_line_style::allow_guessing)
+            .run();
     po::store(cmdline, vm_);
   } catch (const po::error& e) {
     throw ConfigError(std::string("override for ") + source + ": " + e.what());

@@ -1,7 +1,7 @@
 #include "core/transport/lcm_bus.h"
 
-#include <chrono>
 #include <cerrno>
+#include <chrono>
 #include <cstdlib>
 #include <utility>
 
@@ -21,7 +21,9 @@ struct LcmBus::Subscription::Handler {
 };
 
 LcmBus::Subscription::Subscription() = default;
-LcmBus::Subscription::Subscription(Subscription&& other) noexcept { *this = std::move(other); }
+LcmBus::Subscription::Subscription(Subscription&& other) noexcept {
+  *this = std::move(other);
+}
 
 LcmBus::Subscription& LcmBus::Subscription::operator=(Subscription&& other) noexcept {
   if (this != &other) {

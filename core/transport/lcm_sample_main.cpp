@@ -30,7 +30,8 @@ int main(int argc, char** argv) {
     if (!cfg.parse(argc, argv)) return 0;
     const double rate = cfg.get_in_range<double>("rate", 0.1, 10000);
     const double duration = cfg.get<double>("duration");
-    const auto robot = evoloco::RobotModel::load(evoloco::resolve_project_path(cfg.get_path("robot")));
+    const auto robot =
+        evoloco::RobotModel::load(evoloco::resolve_project_path(cfg.get_path("robot")));
     evoloco::LcmBus bus(evoloco::bus_options(cfg));
     std::signal(SIGINT, [](int) { g_stop = 1; });
     std::signal(SIGTERM, [](int) { g_stop = 1; });
@@ -56,7 +57,8 @@ int main(int argc, char** argv) {
     const auto start = std::chrono::steady_clock::now();
     auto next = start;
     for (int64_t k = 0; !g_stop; ++k) {
-      const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      const double t =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       if (duration >= 0 && t > duration) break;
       for (int j = 0; j < state.num_joints; ++j) {
         state.q[j] = robot.nominal_q()[j] + 0.05 * std::sin(2 * M_PI * 0.5 * t + j);

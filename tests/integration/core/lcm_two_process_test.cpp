@@ -1,6 +1,6 @@
 // Two real processes exchange messages over udpm multicast inside a private network namespace.
-#include <evoloco/policy_select_t.hpp>
 #include <gtest/gtest.h>
+#include <evoloco/policy_select_t.hpp>
 
 #include <set>
 

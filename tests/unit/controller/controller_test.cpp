@@ -27,7 +27,9 @@ ControllerParams params() {
   return p;
 }
 
-archive_t random_archive() { return testing::random_trot_archive(); }
+archive_t random_archive() {
+  return testing::random_trot_archive();
+}
 
 struct Rig {
   Rig() : sim(robot(), SimulatorParams{}), ctrl(robot(), params()) { sim.reset(); }

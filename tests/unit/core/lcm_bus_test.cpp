@@ -1,8 +1,8 @@
 #include "core/transport/lcm_bus.h"
 
+#include <gtest/gtest.h>
 #include <evoloco/policy_select_t.hpp>
 #include <evoloco/robot_state_t.hpp>
-#include <gtest/gtest.h>
 
 namespace evoloco {
 namespace {
@@ -27,8 +27,9 @@ TEST(LcmBus, SuffixIsAppendedToEveryChannel) {
   EXPECT_EQ(a.channel("ROBOT_STATE"), "ROBOT_STATE_stack2");
   int on_plain = 0, on_suffixed = 0;
   auto s1 = a.subscribe_raw("ROBOT_STATE", [&](const lcm::ReceiveBuffer&) { ++on_suffixed; });
-  auto s2 = a.subscribe_raw("ROBOT_STATE", [&](const lcm::ReceiveBuffer&) { ++on_plain; },
-                            /*regex=*/true);  // regex: the literal name, no suffix
+  auto s2 = a.subscribe_raw(
+      "ROBOT_STATE", [&](const lcm::ReceiveBuffer&) { ++on_plain; },
+      /*regex=*/true);  // regex: the literal name, no suffix
   a.publish("ROBOT_STATE", robot_state_t{});
   while (a.handle_timeout_ms(0) > 0) {
   }

@@ -1,5 +1,6 @@
 // Every evoloco LCM type survives an encode/decode round trip; truncated or foreign bytes are
 // refused by the decoder instead of producing a message.
+#include <gtest/gtest.h>
 #include <evoloco/archive_t.hpp>
 #include <evoloco/controller_status_t.hpp>
 #include <evoloco/evolver_progress_t.hpp>
@@ -9,7 +10,6 @@
 #include <evoloco/run_info_t.hpp>
 #include <evoloco/sim_control_t.hpp>
 #include <evoloco/srbd_reference_t.hpp>
-#include <gtest/gtest.h>
 
 #include <random>
 #include <vector>
@@ -18,7 +18,9 @@ namespace evoloco {
 namespace {
 
 std::mt19937_64 rng(42);
-double rnd() { return std::uniform_real_distribution<double>(-10, 10)(rng); }
+double rnd() {
+  return std::uniform_real_distribution<double>(-10, 10)(rng);
+}
 
 template <class Msg>
 std::vector<uint8_t> encode(const Msg& m) {
@@ -81,7 +83,9 @@ robot_state_t make_state() {
   return s;
 }
 
-TEST(LcmTypes, RobotStateRoundTrip) { expect_round_trip(make_state()); }
+TEST(LcmTypes, RobotStateRoundTrip) {
+  expect_round_trip(make_state());
+}
 
 TEST(LcmTypes, JointCommandRoundTrip) {
   joint_command_t c;

@@ -12,7 +12,9 @@ namespace {
 
 using evoloco::testing::source_path;
 
-RobotModel anymal() { return RobotModel::load(source_path("config/robots/anymal.ini")); }
+RobotModel anymal() {
+  return RobotModel::load(source_path("config/robots/anymal.ini"));
+}
 
 std::string anymal_urdf() {
   std::ifstream in(source_path("config/robots/anymal.urdf"));
@@ -30,9 +32,9 @@ TEST(RobotModel, JointOrderIsLegByLegFromTheTrunk) {
   const RobotModel robot = anymal();
   ASSERT_EQ(robot.num_joints(), 12);
   ASSERT_EQ(robot.num_legs(), 4);
-  const std::vector<std::string> expected{"LF_HAA", "LF_HFE", "LF_KFE", "RF_HAA", "RF_HFE",
-                                          "RF_KFE", "LH_HAA", "LH_HFE", "LH_KFE", "RH_HAA",
-                                          "RH_HFE", "RH_KFE"};
+  const std::vector<std::string> expected{"LF_HAA", "LF_HFE", "LF_KFE", "RF_HAA",
+                                          "RF_HFE", "RF_KFE", "LH_HAA", "LH_HFE",
+                                          "LH_KFE", "RH_HAA", "RH_HFE", "RH_KFE"};
   EXPECT_EQ(robot.joint_names(), expected);
   for (int i = 0; i < 12; ++i) {
     EXPECT_EQ(robot.joint_index(expected[i]), i);
@@ -75,8 +77,8 @@ TEST(RobotModel, NominalStanceFeetMatchThePublishedFigures) {
 TEST(RobotModel, ForwardKinematicsMatchesHandComputation) {
   const RobotModel robot = anymal();
   Eigen::VectorXd q = Eigen::VectorXd::Zero(12);
-  q[0] = 0.2;  // LF_HAA
-  q[1] = 0.5;  // LF_HFE
+  q[0] = 0.2;   // LF_HAA
+  q[1] = 0.5;   // LF_HFE
   q[2] = -1.1;  // LF_KFE
   const auto rx = [](double a) { return Eigen::AngleAxisd(a, Eigen::Vector3d::UnitX()).matrix(); };
   const auto ry = [](double a) { return Eigen::AngleAxisd(a, Eigen::Vector3d::UnitY()).matrix(); };
@@ -147,7 +149,8 @@ void expect_error(const std::string& xml, const std::vector<std::string>& feet,
 
 TEST(RobotModel, MissingLinkIsNamed) {
   // A joint whose child link does not exist: urdfdom's reason is passed through.
-  const std::string xml = replace(anymal_urdf(), "<link name=\"RH_SHANK\">", "<link name=\"RH_SHANKX\">");
+  const std::string xml =
+      replace(anymal_urdf(), "<link name=\"RH_SHANK\">", "<link name=\"RH_SHANKX\">");
   expect_error(xml, kFeet, "RH_SHANK");
 }
 
@@ -164,16 +167,17 @@ TEST(RobotModel, MissingFootOrTrunkIsNamed) {
 TEST(RobotModel, BadJointsAreNamed) {
   const std::string urdf = anymal_urdf();
   // Revolute joint without limits.
-  const std::string no_limit = std::regex_replace(
-      urdf, std::regex("(<joint name=\"LH_KFE\"[^]*?)<limit[^>]*/>"), "$1");
+  const std::string no_limit =
+      std::regex_replace(urdf, std::regex("(<joint name=\"LH_KFE\"[^]*?)<limit[^>]*/>"), "$1");
   expect_error(no_limit, kFeet, "LH_KFE");
   // Prismatic joints are not supported by the leg model.
   expect_error(replace(urdf, "<joint name=\"RF_HFE\" type=\"revolute\">",
                        "<joint name=\"RF_HFE\" type=\"prismatic\">"),
                kFeet, "RF_HFE");
   // A zero axis.
-  const std::string zero_axis = std::regex_replace(
-      urdf, std::regex("(<joint name=\"LF_HAA\"[^]*?)<axis xyz=\"1 0 0\"/>"), "$1<axis xyz=\"0 0 0\"/>");
+  const std::string zero_axis =
+      std::regex_replace(urdf, std::regex("(<joint name=\"LF_HAA\"[^]*?)<axis xyz=\"1 0 0\"/>"),
+                         "$1<axis xyz=\"0 0 0\"/>");
   expect_error(zero_axis, kFeet, "LF_HAA");
   // Limits the wrong way round.
   const std::string swapped = std::regex_replace(
