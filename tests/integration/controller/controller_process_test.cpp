@@ -7,6 +7,8 @@
 #include <evoloco/robot_state_t.hpp>
 
 #include <csignal>
+#include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <functional>
 
@@ -24,8 +26,12 @@ using testing::Subprocess;
 const std::string kUrl = "udpm://239.255.76.67:7667?ttl=0";
 
 struct Stack {
-  Stack(const std::string& mode, const std::string& tag) : dir("ctrl-" + tag), bus({kUrl, ""}) {
-    save_archive(dir.path() / "archive.lcmbin", testing::random_trot_archive());
+  // archive: a file to load; empty: the random-policy fixture.
+  Stack(const std::string& mode, const std::string& tag, const std::string& archive = "")
+      : dir("ctrl-" + tag), bus({kUrl, ""}) {
+    const std::string archive_file =
+        archive.empty() ? (dir.path() / "archive.lcmbin").string() : archive;
+    if (archive.empty()) save_archive(archive_file, testing::random_trot_archive());
     state_sub =
         bus.subscribe<robot_state_t>("ROBOT_STATE", [this](const robot_state_t& s, int64_t) {
           state = s;
@@ -45,8 +51,8 @@ struct Stack {
         std::vector<std::string>{testing::bin_path("evoloco-controller").string(), "--config",
                                  testing::source_path("config/controller.ini").string(),
                                  "--control.mode", mode, "--lcm.url", kUrl, "--archive",
-                                 (dir.path() / "archive.lcmbin").string(), "--control.stand_up_s",
-                                 "0.5", "--control.auto_stand", "true"},
+                                 archive_file, "--control.stand_up_s", "0.5",
+                                 "--control.auto_stand", "true"},
         dir.path() / "ctrl.log");
   }
   bool wait_for(const std::function<bool()>& pred, std::chrono::milliseconds timeout) {
@@ -59,10 +65,12 @@ struct Stack {
         },
         timeout);
   }
-  void select(int8_t command, int cell = 0) {
+  void select(int8_t command, int cell = 0, bool by_heading = false, double heading = 0) {
     policy_select_t m{};
     m.command = command;
     m.cell = cell;
+    m.by_heading = by_heading;
+    m.heading_rad = heading;
     for (int i = 0; i < 3; ++i) bus.publish("POLICY_SELECT", m);
   }
   double sim_time() const { return state.utime * 1e-6; }
@@ -82,27 +90,46 @@ struct Stack {
   std::unique_ptr<Subprocess> sim, ctrl;
 };
 
-TEST(ControllerProcess, StandsWalksStopsAndStandsInLockstep) {
+// A small trot archive evolved for this test (seeded, budget by evaluations: the same archive on
+// every run and thread count), so the walk is a real evolved gait.
+std::string evolve_small_archive(const testing::ScratchDir& dir) {
+  const auto out = dir.path() / "evolved";
+  Subprocess evolver(
+      {testing::bin_path("evoloco-evolver").string(), "--config",
+       testing::source_path("config/evolver/trot.ini").string(), "--seed", "1", "--budget-evals",
+       "40000", "--threads", "2", "--out", out.string(), "--no-lcm", "--quiet"},
+      dir.path() / "evolver.log");
+  EXPECT_EQ(evolver.wait_for(300s).value_or(-1), 0);
+  return (out / "archive.lcmbin").string();
+}
+
+TEST(ControllerProcess, StandsWalksHeadingZeroStopsAndStandsInLockstep) {
   ASSERT_TRUE(testing::udpm_available());
-  Stack s("lockstep", "lockstep");
+  testing::ScratchDir evolved("ctrl-evolve");
+  const std::string archive = evolve_small_archive(evolved);
+  ASSERT_TRUE(std::filesystem::exists(archive));
+  Stack s("lockstep", "lockstep", archive);
   ASSERT_TRUE(s.wait_for([&] { return s.status.mode == controller_status_t::MODE_STAND; }, 30s))
       << s.logs();
   const double nominal = 0.497;
   ASSERT_TRUE(s.wait_for([&] { return s.sim_time() > 1.5; }, 30s));
   EXPECT_NEAR(s.height(), nominal, 0.03);
-  const double x0 = s.state.base_pos_world[0], t0 = s.sim_time();
+  const double x0 = s.state.base_pos_world[0], y0 = s.state.base_pos_world[1];
 
-  s.select(policy_select_t::COMMAND_WALK, 90);  // cell 90: heading 0 (+x)
+  s.select(policy_select_t::COMMAND_WALK, 0, /*by_heading=*/true, /*heading=*/0.0);
   ASSERT_TRUE(s.wait_for([&] { return s.status.mode == controller_status_t::MODE_WALK; }, 10s))
       << s.logs();
-  EXPECT_EQ(s.status.active_cell, 90);
-  // Walk for 1 s of robot time: the fixture's policies are small random networks that trot in
-  // place; walking them longer needs an evolved archive (see docs/results.md).
-  ASSERT_TRUE(s.wait_for([&] { return s.sim_time() > t0 + 1.0; }, 30s));
+  EXPECT_NEAR(s.status.active_cell, 90, 1);  // the cell of heading 0 (+x)
+  const double t0 = s.sim_time();
+  ASSERT_TRUE(s.wait_for([&] { return s.sim_time() > t0 + 5.0; }, 60s));
   EXPECT_EQ(s.status.mode, +controller_status_t::MODE_WALK) << s.logs();
   EXPECT_FALSE(s.state.flags & robot_state_t::FLAG_FALLEN);
   EXPECT_GT(s.height(), 0.35);
-  EXPECT_LT(std::abs(s.state.base_pos_world[0] - x0), 0.5);
+  // Clearly ahead: at least half a metre along +x, and more along x than sideways.
+  const double dx = s.state.base_pos_world[0] - x0, dy = s.state.base_pos_world[1] - y0;
+  std::printf("walked dx %.2f m, dy %.2f m in 5 s of heading 0\n", dx, dy);
+  EXPECT_GT(dx, 0.5) << "dx " << dx << " dy " << dy;
+  EXPECT_GT(dx, 2 * std::abs(dy)) << "dx " << dx << " dy " << dy;
 
   s.select(policy_select_t::COMMAND_STOP);
   ASSERT_TRUE(s.wait_for([&] { return s.status.mode == controller_status_t::MODE_STAND; }, 20s))
