@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -21,6 +22,7 @@
 #include "core/robot/robot_model.h"
 #include "core/transport/lcm_bus.h"
 #include "logger/csv_export.h"
+#include "logger/log_reader.h"
 #include "logger/log_summary.h"
 #include "logger/pd_hold_producer.h"
 #include "logger/replay.h"
@@ -164,6 +166,7 @@ int cmd_verify(int argc, const char* const* argv) {
   std::unique_ptr<evoloco::RobotModel> robot;
   std::unique_ptr<evoloco::Controller> controller;
   evoloco::PdHoldParams params;
+  std::shared_ptr<std::map<int64_t, int>> answers;  // state seq -> logged commands answering it
   if (producer_name == "controller") {
     // The controller exactly as the process builds it from its config file.
     const auto file = evoloco::resolve_project_path(cfg.get_path("controller_config"));
@@ -194,12 +197,25 @@ int cmd_verify(int argc, const char* const* argv) {
       controller->request(stand);
     }
     // A lockstep robot re-sends a state nobody answered yet (e.g. before the controller was
-    // up): the controller ticks once per state seq, so repeats are not fed again.
+    // up), and a controller that saw both copies answered both. The controller ticked once per
+    // logged command, so each state copy is fed while commands answering its seq remain.
+    answers = std::make_shared<std::map<int64_t, int>>();
+    {
+      evoloco::LogReader reader(log_path(cfg));
+      const std::string command_channel = cfg.get<std::string>("command_channel");
+      while (const auto e = reader.next()) {
+        if (e->channel != command_channel) continue;
+        evoloco::joint_command_t c;
+        if (c.decode(e->data.data(), 0, static_cast<int>(e->data.size())) >= 0) {
+          ++(*answers)[c.state_seq];
+        }
+      }
+    }
     producer.command_for =
-        [&, last_seq = int64_t{-1}](
-            const evoloco::robot_state_t& s) mutable -> std::optional<evoloco::joint_command_t> {
-      if (s.seq == last_seq) return std::nullopt;
-      last_seq = s.seq;
+        [&](const evoloco::robot_state_t& s) -> std::optional<evoloco::joint_command_t> {
+      const auto it = answers->find(s.seq);
+      if (it == answers->end() || it->second == 0) return std::nullopt;
+      --it->second;
       return controller->tick(s);
     };
     producer.observe = [&](const evoloco::LogEventView& e) {

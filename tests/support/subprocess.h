@@ -49,6 +49,9 @@ class ScratchDir {
   std::filesystem::path path_;
 };
 
+// The whole content of a text file ("" when it cannot be read), e.g. a child process's log.
+std::string read_text(const std::filesystem::path& path);
+
 // True when multicast LCM works here (inside scripts/netns-run, or a host with a route).
 bool udpm_available();
 

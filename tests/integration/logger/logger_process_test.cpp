@@ -33,12 +33,7 @@ using testing::Subprocess;
 // does not make them lose packets.
 const std::string kSubscriberUrl = std::string(kDefaultLcmUrl) + "&recv_buf_size=4194304";
 
-std::string read_text(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using testing::read_text;
 
 std::vector<fs::path> logs_in(const fs::path& dir) {
   std::vector<fs::path> out;

@@ -26,12 +26,7 @@ using testing::ScratchDir;
 using testing::source_path;
 using testing::Subprocess;
 
-std::string read_text(const std::filesystem::path& p) {
-  std::ifstream in(p);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using testing::read_text;
 
 std::vector<std::string> simulator_argv(const std::string& suffix, std::vector<std::string> extra) {
   std::vector<std::string> argv = {bin_path("evoloco-simulator").string(), "--config",

@@ -18,12 +18,7 @@ using testing::ScratchDir;
 using testing::source_path;
 using testing::Subprocess;
 
-std::string read_text(const std::filesystem::path& p) {
-  std::ifstream in(p);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using testing::read_text;
 
 struct CheckRun {
   int status = -1;
