@@ -226,9 +226,8 @@ void Controller::fill_damping(const robot_state_t& s) {
   }
 }
 
-void Controller::fill_impedance(const robot_state_t& s, const Eigen::VectorXd& q_d,
-                                const Eigen::VectorXd& qd_d, const Eigen::VectorXd& qdd_d) {
-  (void)s;
+void Controller::fill_impedance(const Eigen::VectorXd& q_d, const Eigen::VectorXd& qd_d,
+                                const Eigen::VectorXd& qdd_d) {
   impedance_.feedforward(q_meas_, qdd_d, tau_ff_);
   command_.mode = joint_command_t::MODE_IMPEDANCE;
   for (int j = 0; j < n_; ++j) {
@@ -290,14 +289,14 @@ const joint_command_t& Controller::tick(const robot_state_t& s) {
       q_d_ = q_start_ + b.s * (q_stand_ - q_start_);
       qd_d_ = (b.ds / params_.stand_up_s) * (q_stand_ - q_start_);
       qdd_d_ = (b.dds / (params_.stand_up_s * params_.stand_up_s)) * (q_stand_ - q_start_);
-      fill_impedance(s, q_d_, qd_d_, params_.feedforward_acceleration ? qdd_d_ : zero_);
+      fill_impedance(q_d_, qd_d_, params_.feedforward_acceleration ? qdd_d_ : zero_);
       if (mode_time_s_ >= params_.stand_up_s) enter(controller_status_t::MODE_STAND);
       break;
     }
     case controller_status_t::MODE_STAND:
       q_d_ = q_stand_;
       qd_d_.setZero();
-      fill_impedance(s, q_d_, qd_d_, zero_);
+      fill_impedance(q_d_, qd_d_, zero_);
       if (pending_walk_ && mode_time_s_ > 0.2) {
         const int cell = *pending_walk_;
         pending_walk_.reset();
@@ -308,7 +307,7 @@ const joint_command_t& Controller::tick(const robot_state_t& s) {
       walk_tick(s);
       break;
     case controller_status_t::MODE_STOP:
-      stop_tick(s);
+      stop_tick();
       break;
   }
   return command_;
@@ -328,8 +327,7 @@ void Controller::start_walk(const robot_state_t& s, int cell) {
   reference_msg_.cell = cell;
 }
 
-void Controller::track(const robot_state_t& s, const WbikTargets& targets,
-                       const Eigen::Vector3d& base_vel_world,
+void Controller::track(const WbikTargets& targets, const Eigen::Vector3d& base_vel_world,
                        const Eigen::Vector3d& base_angvel_world,
                        const std::array<Eigen::Vector3d, kMaxWbikLegs>& foot_vel_world) {
   const WbikResult r = wbik_.solve(targets, ik_base_, q_d_);
@@ -340,7 +338,7 @@ void Controller::track(const robot_state_t& s, const WbikTargets& targets,
   qdd_d_ = (qd_d_ - qd_prev_) / params_.dt_s;
   qd_prev_ = qd_d_;
   if (!params_.feedforward_acceleration) qdd_d_.setZero();
-  fill_impedance(s, q_d_, qd_d_, qdd_d_);
+  fill_impedance(q_d_, qd_d_, qdd_d_);
 }
 
 void Controller::walk_tick(const robot_state_t& s) {
@@ -356,7 +354,7 @@ void Controller::walk_tick(const robot_state_t& s) {
   if (!reference_->valid()) {
     status_.fault_text = "the SRBD reference diverged: stopping";
     enter(controller_status_t::MODE_STOP);
-    stop_tick(s);
+    stop_tick();
     return;
   }
   WbikTargets t;
@@ -368,12 +366,12 @@ void Controller::walk_tick(const robot_state_t& s) {
         ref.foot_pos_world[i] + Eigen::Vector3d(0, 0, robot_.legs()[i].foot_radius);
     foot_vel[i] = ref.foot_vel_world[i];
   }
-  track(s, t, ref.base_linvel_world, ref.base_angvel_world, foot_vel);
+  track(t, ref.base_linvel_world, ref.base_angvel_world, foot_vel);
   fill_reference_message(ref, s.utime);
   stop_from_ = ref;
 }
 
-void Controller::stop_tick(const robot_state_t& s) {
+void Controller::stop_tick() {
   const double dt = params_.dt_s;
   if (mode_time_s_ <= dt * 1.5) {
     // Goal: level trunk over the centre of the final footholds, at the nominal height.
@@ -415,7 +413,7 @@ void Controller::stop_tick(const robot_state_t& s) {
     }
     t.foot_pos_world[i] = p + Eigen::Vector3d(0, 0, robot_.legs()[i].foot_radius);
   }
-  track(s, t, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), foot_vel);
+  track(t, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), foot_vel);
   if (mode_time_s_ >= duration) {
     q_stand_ = q_d_;  // hold this stance
     enter(controller_status_t::MODE_STAND);

@@ -79,13 +79,14 @@ class Controller {
   void enter(int8_t mode);
   void fault(int32_t bit, const std::string& text);
   void fill_damping(const robot_state_t& state);
-  void fill_impedance(const robot_state_t& state, const Eigen::VectorXd& q_d,
-                      const Eigen::VectorXd& qd_d, const Eigen::VectorXd& qdd_d);
+  // Impedance command around (q_d, qd_d) with tau_ff = M(q_meas) qdd_d [+ g].
+  void fill_impedance(const Eigen::VectorXd& q_d, const Eigen::VectorXd& qd_d,
+                      const Eigen::VectorXd& qdd_d);
   void start_walk(const robot_state_t& state, int cell);
   void walk_tick(const robot_state_t& state);
-  void stop_tick(const robot_state_t& state);
-  void track(const robot_state_t& state, const WbikTargets& targets,
-             const Eigen::Vector3d& base_vel_world, const Eigen::Vector3d& base_angvel_world,
+  void stop_tick();
+  void track(const WbikTargets& targets, const Eigen::Vector3d& base_vel_world,
+             const Eigen::Vector3d& base_angvel_world,
              const std::array<Eigen::Vector3d, kMaxWbikLegs>& foot_vel_world);
   void fill_reference_message(const ReferenceSample& s, int64_t utime);
   bool check_safety(const robot_state_t& state);

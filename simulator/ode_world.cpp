@@ -1,5 +1,7 @@
 #include "simulator/ode_world.h"
 
+#include "core/robot/urdf_pose.h"
+
 #include <urdf_parser/urdf_parser.h>
 
 #include <cmath>
@@ -34,16 +36,6 @@ void set_tag(dGeomID g, intptr_t tag) {
 }
 intptr_t tag_of(dGeomID g) {
   return reinterpret_cast<intptr_t>(dGeomGetData(g));
-}
-
-Eigen::Isometry3d to_eigen(const urdf::Pose& pose) {
-  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
-  t.translation() << pose.position.x, pose.position.y, pose.position.z;
-  t.linear() =
-      Eigen::Quaterniond(pose.rotation.w, pose.rotation.x, pose.rotation.y, pose.rotation.z)
-          .normalized()
-          .toRotationMatrix();
-  return t;
 }
 
 void set_geom_offset(dGeomID g, const Eigen::Isometry3d& body_to_geom) {
@@ -122,7 +114,7 @@ OdeWorld::OdeWorld(const RobotModel& robot, const WorldParams& params) : params_
       bodies_.push_back({link->name, nullptr, Eigen::Vector3d::Zero(), pose});
     } else {
       const urdf::Joint& j = *link->parent_joint;
-      node.parent_to_joint = to_eigen(j.parent_to_joint_origin_transform);
+      node.parent_to_joint = to_isometry(j.parent_to_joint_origin_transform);
       pose = zero_pose[parent] * node.parent_to_joint;
       if (j.type == urdf::Joint::FIXED) {
         node.body = links_[parent].body;
@@ -166,7 +158,7 @@ OdeWorld::OdeWorld(const RobotModel& robot, const WorldParams& params) : params_
     if (!inertial || inertial->mass <= 0) continue;
     const Body& b = bodies_[links_[l].body];
     const Eigen::Isometry3d body_to_inertial =
-        b.zero_pose.inverse() * zero_pose[l] * to_eigen(inertial->origin);
+        b.zero_pose.inverse() * zero_pose[l] * to_isometry(inertial->origin);
     Eigen::Matrix3d i_urdf;
     i_urdf << inertial->ixx, inertial->ixy, inertial->ixz, inertial->ixy, inertial->iyy,
         inertial->iyz, inertial->ixz, inertial->iyz, inertial->izz;
@@ -220,7 +212,7 @@ OdeWorld::OdeWorld(const RobotModel& robot, const WorldParams& params) : params_
         continue;
       }
       dGeomSetBody(g, b.id);
-      const Eigen::Isometry3d link_to_geom = to_eigen(c->origin);
+      const Eigen::Isometry3d link_to_geom = to_isometry(c->origin);
       set_geom_offset(g, Eigen::Translation3d(-b.com_link) * b.zero_pose.inverse() * zero_pose[l] *
                              link_to_geom);
       set_tag(g, l == 0 ? kTagTrunk : kTagOther);

@@ -1,5 +1,7 @@
 #include "core/robot/robot_model.h"
 
+#include "core/robot/urdf_pose.h"
+
 #include <console_bridge/console.h>
 #include <urdf_parser/urdf_parser.h>
 
@@ -42,16 +44,6 @@ urdf::ModelInterfaceSharedPtr parse_urdf(const std::string& xml, const std::stri
   return model;
 }
 
-Eigen::Isometry3d to_eigen(const urdf::Pose& pose) {
-  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
-  t.translation() << pose.position.x, pose.position.y, pose.position.z;
-  t.linear() =
-      Eigen::Quaterniond(pose.rotation.w, pose.rotation.x, pose.rotation.y, pose.rotation.z)
-          .normalized()
-          .toRotationMatrix();
-  return t;
-}
-
 KDL::Frame to_kdl(const urdf::Pose& pose) {
   return KDL::Frame(
       KDL::Rotation::Quaternion(pose.rotation.x, pose.rotation.y, pose.rotation.z, pose.rotation.w),
@@ -69,7 +61,7 @@ LinkInertia link_inertia(const urdf::Link& link) {
   LinkInertia out;
   if (!link.inertial) return out;
   const auto& in = *link.inertial;
-  const Eigen::Isometry3d origin = to_eigen(in.origin);
+  const Eigen::Isometry3d origin = to_isometry(in.origin);
   Eigen::Matrix3d i_urdf;
   i_urdf << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
   out.mass = in.mass;

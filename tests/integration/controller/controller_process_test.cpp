@@ -76,9 +76,8 @@ struct Stack {
   double sim_time() const { return state.utime * 1e-6; }
   double height() const { return state.base_pos_world[2]; }
   std::string logs() const {
-    std::ifstream a(dir.path() / "sim.log"), b(dir.path() / "ctrl.log");
-    return "simulator:\n" + std::string{std::istreambuf_iterator<char>(a), {}} + "\ncontroller:\n" +
-           std::string{std::istreambuf_iterator<char>(b), {}};
+    return "simulator:\n" + testing::read_text(dir.path() / "sim.log") + "\ncontroller:\n" +
+           testing::read_text(dir.path() / "ctrl.log");
   }
 
   testing::ScratchDir dir;
