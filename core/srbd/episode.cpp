@@ -17,7 +17,8 @@ double episode_fitness(const EpisodeSums& s, double x, double y, int total_steps
   const double fall_fraction =
       static_cast<double>(s.fallen_steps + s.lost_steps) / std::max(1, total_steps);
   return std::hypot(x, y) - w.lateral * std::sqrt(lat2) - w.yaw * yaw_dev - w.tilt * s.tilt2 / n -
-         w.height * s.height2 / n - w.box * s.box / n - w.fall * fall_fraction;
+         w.height * s.height2 / n - w.box * s.box / n - w.fall * fall_fraction -
+         (s.fallen_steps > 0 ? w.fall_event : 0.0);
 }
 
 EpisodeResult run_episode(const PolicyRunner& runner, std::span<const float> params,

@@ -20,7 +20,7 @@ struct EpisodeRules {
 };
 
 // fitness = D - lateral * lat_rms - yaw * yaw_dev - tilt * tilt_ms - height * height_ms
-//           - box * box_mean - fall * fall_fraction      (see docs/evolver.md)
+//           - box * box_mean - fall * fall_fraction - fall_event * [fell]   (docs/evolver.md)
 struct FitnessWeights {
   double lateral = 1.0;  // per m (RMS distance from the line of heading theta)
   double yaw = 2.0;      // mean (1 - cos(yaw - alpha))
@@ -28,6 +28,9 @@ struct FitnessWeights {
   double height = 20.0;  // per m^2, mean (z - z_start)^2
   double box = 20.0;     // per m, mean over steps of the summed box excess of stance feet
   double fall = 5.0;     // fraction of the episode fallen (or lost to termination)
+  // Once per episode that falls at all: a survivor then beats any faller of its cell, so the
+  // archive holds policies that walk the whole episode (what the controller can track).
+  double fall_event = 0.0;
 };
 
 // Sums over the steps t = 1..N of an episode, enough to compute the fitness once theta is

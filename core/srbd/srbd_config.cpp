@@ -60,7 +60,9 @@ void add_srbd_options(po::options_description& o) {
       "fitness.tilt", po::value<double>()->default_value(2.0), "weight, per rad^2")(
       "fitness.height", po::value<double>()->default_value(20.0), "weight, per m^2")(
       "fitness.box", po::value<double>()->default_value(20.0), "weight, per m")(
-      "fitness.fall", po::value<double>()->default_value(5.0), "weight of the fallen fraction");
+      "fitness.fall", po::value<double>()->default_value(5.0), "weight of the fallen fraction")(
+      "fitness.fall_event", po::value<double>()->default_value(0.0),
+      "subtracted once from an episode that falls at all");
 }
 
 namespace {
@@ -120,6 +122,7 @@ SrbdSetup srbd_setup(const Config& c) {
   s.weights.height = c.get_in_range<double>("fitness.height", 0.0, 1e6);
   s.weights.box = c.get_in_range<double>("fitness.box", 0.0, 1e6);
   s.weights.fall = c.get_in_range<double>("fitness.fall", 0.0, 1e6);
+  s.weights.fall_event = c.get_in_range<double>("fitness.fall_event", 0.0, 1e6);
   return s;
 }
 

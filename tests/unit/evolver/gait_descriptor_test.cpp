@@ -115,6 +115,12 @@ TEST(Fitness, DistanceMinusWeightedPenalties) {
       episode_fitness(side, 1, 0, 4, w),
       1.0 - w.lateral * 0.5 - w.tilt * 0.01 - w.height * 0.0025 - w.box * 0.02 - w.fall * 0.25,
       1e-9);
+  // fall_event is paid once by an episode that fell, whatever the fallen fraction.
+  FitnessWeights we = w;
+  we.fall_event = 20.0;
+  EXPECT_NEAR(episode_fitness(side, 1, 0, 4, we), episode_fitness(side, 1, 0, 4, w) - 20.0, 1e-9);
+  side.fallen_steps = 0;
+  EXPECT_NEAR(episode_fitness(side, 1, 0, 4, we), episode_fitness(side, 1, 0, 4, w), 1e-9);
 }
 
 }  // namespace
