@@ -1,0 +1,573 @@
+#include "evolver/batched_evaluator.h"
+
+#include <atomic>
+#include <cmath>
+#include <cstring>
+#include <stdexcept>
+#include <string>
+#include <thread>
+
+#include "evolver/simd_lanes.h"
+
+namespace evoloco {
+
+using simd::kLanes;
+using simd::select;
+using simd::splat;
+using simd::splat_i;
+using simd::VF;
+using simd::VI;
+using simd::vmax;
+using simd::vmin;
+
+namespace {
+
+// The lanes of one register group: state, quantities derived from it (shared by the policy
+// input of the next step, the model's box test and the episode accounting) and the sums.
+// Feet are on flat ground: their z is always 0 (initial_state and foothold set it), so only
+// x, y are kept.
+struct alignas(64) Lanes {
+  VF px, py, pz, vx, vy, vz;              // m, m/s, world
+  VF R[9];                                // R_world_body, row-major
+  VF wx, wy, wz;                          // rad/s, body
+  VF foot_x[kMaxFeet], foot_y[kMaxFeet];  // m, stance point (swing: lift-off point)
+  VF next_x[kMaxFeet], next_y[kMaxFeet];  // m, planned foothold
+  VI phase[kMaxFeet];                     // phase mod T
+  VI stance[kMaxFeet];                    // -1 stance, 0 swing
+  // Derived from the state (derive()).
+  VF off_x[kMaxFeet], off_y[kMaxFeet], off_z[kMaxFeet];  // m, foot offset from nominal, body
+  VI outside[kMaxFeet];                                  // offset beyond the box
+  VF ea, eb, ec;                                         // rad, Euler XYZ
+  VF cos_yaw, sin_yaw;                                   // of the heading yaw
+  // EpisodeSums of run_episode.
+  VF s_xx, s_yy, s_xy, s_cos, s_sin, s_tilt2, s_height2, s_box;
+  VI s_fallen, steps;
+};
+static_assert(sizeof(Lanes) % sizeof(VF) == 0);
+
+struct alignas(64) Slot {
+  VF v;
+};
+
+}  // namespace
+
+struct BatchedKernel {
+  // Model.
+  int n = 0;  // feet
+  float dt, mass, inv_mass, gravity, mu, fn_min, fn_max, k_foot;
+  float half[3];
+  bool unload;
+  float nom[kMaxFeet][3];
+  float I[9], I_inv[9];
+  float z_start;  // m, start_height (policy input and height terms)
+  float x0, y0;   // m, start of the COM
+  int T, swing;
+  // Policy and mapping.
+  PolicyShape shape;
+  int P = 0;
+  float f0, residual, ft_scale, att_kp, att_kd, yaw_kd, h_kp, h_kd;
+  bool attitude, vertical, yaw_damper;
+  // Episode.
+  EpisodeRules rules;
+  FitnessWeights weights;
+  int num_cells = 0;
+  Lanes init;  // every lane at model.initial_state(), derived, zero sums
+
+  void derive(Lanes& s) const;
+  // One policy step of every lane, then the accounting; returns the lanes whose episode ended
+  // (bits) and sets their `invalid` / `terminated` masks.
+  uint32_t step(Lanes& s, const Slot* w, VI& invalid, VI& terminated) const;
+};
+
+namespace {
+
+float f(double x) {
+  return static_cast<float>(x);
+}
+
+void set_lane(VF& v, int l, float x) {
+  v[l] = x;
+}
+
+}  // namespace
+
+void BatchedKernel::derive(Lanes& s) const {
+  const VF* R = s.R;
+  s.ea = simd::vatan2(-R[5], R[8]);
+  s.eb = simd::vasin(vmax(vmin(R[2], splat(1.0f)), splat(-1.0f)));
+  s.ec = simd::vatan2(-R[1], R[0]);
+  const VF h2 = R[0] * R[0] + R[3] * R[3];
+  const VI ok = h2 > 0.0f;
+  const VF inv = 1.0f / simd::vsqrt(select(ok, h2, splat(1.0f)));
+  s.cos_yaw = select(ok, R[0] * inv, splat(1.0f));  // atan2(0, 0) = 0
+  s.sin_yaw = select(ok, R[3] * inv, VF{});
+  for (int i = 0; i < n; ++i) {
+    const VF dx = s.foot_x[i] - s.px, dy = s.foot_y[i] - s.py, dz = -s.pz;
+    s.off_x[i] = R[0] * dx + R[3] * dy + R[6] * dz - nom[i][0];
+    s.off_y[i] = R[1] * dx + R[4] * dy + R[7] * dz - nom[i][1];
+    s.off_z[i] = R[2] * dx + R[5] * dy + R[8] * dz - nom[i][2];
+    s.outside[i] = (simd::vabs(s.off_x[i]) > half[0]) | (simd::vabs(s.off_y[i]) > half[1]) |
+                   (simd::vabs(s.off_z[i]) > half[2]);
+  }
+}
+
+uint32_t BatchedKernel::step(Lanes& s, const Slot* w, VI& invalid, VI& terminated) const {
+  // --- 1. network input from s_t (PolicyRunner::inputs) and the network (policy_forward).
+  const int NI = shape.num_inputs, NH = shape.num_hidden, NO = shape.num_outputs;
+  VF in[kMaxPolicyInputs + 1];
+  in[0] = s.pz - z_start;
+  in[1] = s.vx, in[2] = s.vy, in[3] = s.vz;
+  in[4] = s.ea, in[5] = s.eb, in[6] = s.ec;
+  in[7] = s.wx, in[8] = s.wy, in[9] = s.wz;
+  const float inv_T = 1.0f / static_cast<float>(T);
+  for (int i = 0; i < n; ++i) {
+    in[10 + 3 * i] = s.off_x[i];
+    in[11 + 3 * i] = s.off_y[i];
+    in[12 + 3 * i] = s.off_z[i];
+    in[10 + 3 * n + i] = simd::to_float(s.phase[i]) * inv_T;
+  }
+  in[NI] = VF{};  // padding for the pairwise loop
+  const Slot* w1 = w;
+  const Slot* b1 = w1 + NH * NI;
+  const Slot* w2 = b1 + NH;
+  const Slot* b2 = w2 + NO * NH;
+  VF hidden[kMaxPolicyHidden];
+  for (int h = 0; h < NH; ++h) {
+    const Slot* row = w1 + h * NI;
+    VF a0 = b1[h].v, a1 = VF{};  // two chains for instruction-level parallelism
+    int i = 0;
+    for (; i + 1 < NI; i += 2) {
+      a0 += row[i].v * in[i];
+      a1 += row[i + 1].v * in[i + 1];
+    }
+    if (i < NI) a0 += row[i].v * in[i];
+    hidden[h] = simd::vtanh(a0 + a1);
+  }
+  VF out[kMaxPolicyOutputs];
+  for (int o = 0; o < NO; ++o) {
+    const Slot* row = w2 + o * NH;
+    VF a = b2[o].v;
+    for (int h = 0; h < NH; ++h) a += row[h].v * hidden[h];
+    out[o] = simd::vtanh(a);
+  }
+
+  // --- 2. outputs -> wanted forces (PolicyRunner::forces_from_outputs), at s_t.
+  const VF* R = s.R;
+  VF rx[kMaxFeet], ry[kMaxFeet], st[kMaxFeet];  // r = foot - COM (world), stance 1/0
+  VF n_stance = VF{};
+  for (int i = 0; i < n; ++i) {
+    rx[i] = s.foot_x[i] - s.px;
+    ry[i] = s.foot_y[i] - s.py;
+    st[i] = select(s.stance[i], splat(1.0f), VF{});
+    n_stance += st[i];
+  }
+  VF tau_x = VF{}, tau_y = VF{};
+  if (attitude) {
+    // tilt = e_z x z_body = (-R12, R02, 0); omega_world = R omega_body.
+    const VF owx = R[0] * s.wx + R[1] * s.wy + R[2] * s.wz;
+    const VF owy = R[3] * s.wx + R[4] * s.wy + R[5] * s.wz;
+    tau_x = att_kp * R[5] - att_kd * owx;
+    tau_y = -att_kp * R[2] - att_kd * owy;
+  }
+  VF dfz_att[kMaxFeet];
+  for (int i = 0; i < n; ++i) dfz_att[i] = VF{};
+  if (vertical) {
+    // df = A^T (A A^T + 0.01 I)^-1 (tau_x, tau_y, 0), columns (r_y, -r_x, 1) of stance feet.
+    VF m00 = splat(0.01f), m01 = VF{}, m02 = VF{}, m11 = splat(0.01f), m12 = VF{};
+    const VF m22 = n_stance + 0.01f;
+    for (int i = 0; i < n; ++i) {
+      const VF ay = st[i] * ry[i], ax = st[i] * rx[i];
+      m00 += ay * ry[i];
+      m01 -= ay * rx[i];
+      m02 += ay;
+      m11 += ax * rx[i];
+      m12 -= ax;
+    }
+    const VF c00 = m11 * m22 - m12 * m12, c01 = m02 * m12 - m01 * m22, c02 = m01 * m12 - m02 * m11,
+             c11 = m00 * m22 - m02 * m02, c12 = m01 * m02 - m00 * m12;
+    const VF inv_det = 1.0f / (m00 * c00 + m01 * c01 + m02 * c02);
+    const VF x0v = (c00 * tau_x + c01 * tau_y) * inv_det;
+    const VF x1v = (c01 * tau_x + c11 * tau_y) * inv_det;
+    const VF x2v = (c02 * tau_x + c12 * tau_y) * inv_det;
+    VF gx = VF{}, gy = VF{};
+    for (int i = 0; i < n; ++i) {
+      dfz_att[i] = st[i] * (ry[i] * x0v - rx[i] * x1v + x2v);
+      gx += dfz_att[i] * ry[i];
+      gy -= dfz_att[i] * rx[i];
+    }
+    tau_x -= gx;
+    tau_y -= gy;
+  }
+  VF tau_z = VF{}, inv_r2 = VF{};
+  if (yaw_damper) {
+    tau_z = -yaw_kd * (R[6] * s.wx + R[7] * s.wy + R[8] * s.wz);
+    VF r2 = VF{};
+    for (int i = 0; i < n; ++i) r2 += st[i] * (rx[i] * rx[i] + ry[i] * ry[i]);
+    const VI use = r2 > 1e-6f;
+    inv_r2 = select(use, 1.0f / select(use, r2, splat(1.0f)), VF{});
+  }
+  const VI any_stance = n_stance > 0.0f;
+  const VF inv_ns = select(any_stance, 1.0f / select(any_stance, n_stance, splat(1.0f)), VF{});
+  const VF dfz = (mass * (-h_kp * (s.pz - z_start) - h_kd * s.vz)) * inv_ns;
+  const VF inv_nsh = inv_ns / vmax(s.pz, splat(0.1f));  // foot z = 0: h = max(0.1, z)
+  const VF tx_share = -tau_y * inv_nsh, ty_share = tau_x * inv_nsh;
+  const VF yaw_x = -tau_z * inv_r2, yaw_y = tau_z * inv_r2;
+
+  // --- 3. the model step (SrbdModel::step): forces, wrench, Newton-Euler, integration.
+  VF F_x = VF{}, F_y = VF{}, F_z = splat(-mass * gravity);
+  VF T_x = VF{}, T_y = VF{}, T_z = VF{};
+  for (int i = 0; i < n; ++i) {
+    const VF fz_net = f0 * (1.0f + residual * out[3 * i + 2]);
+    const VF fxh = ft_scale * fz_net * out[3 * i + 0];
+    const VF fyh = ft_scale * fz_net * out[3 * i + 1];
+    VF wx = s.cos_yaw * fxh - s.sin_yaw * fyh;
+    VF wy = s.sin_yaw * fxh + s.cos_yaw * fyh;
+    VF wz = fz_net;
+    const VI sm = s.stance[i];
+    wx = select(sm, wx + tx_share + yaw_x * ry[i], wx);
+    wy = select(sm, wy + ty_share + yaw_y * rx[i], wy);
+    wz = select(sm, wz + dfz + dfz_att[i], wz);
+    // project_force, only for stance feet inside their box.
+    const VI active = unload ? (sm & ~s.outside[i]) : sm;
+    const VF fz = select(active, vmax(vmin(wz, splat(fn_max)), splat(fn_min)), VF{});
+    const VF ft = mu * fz;
+    const VF fx = vmax(vmin(wx, ft), -ft);  // 0 where inactive (ft = 0)
+    const VF fy = vmax(vmin(wy, ft), -ft);
+    F_x += fx;
+    F_y += fy;
+    F_z += fz;
+    // r x f with r = (rx, ry, -z)
+    T_x += ry[i] * fz + s.pz * fy;
+    T_y += -s.pz * fx - rx[i] * fz;
+    T_z += rx[i] * fy - ry[i] * fx;
+  }
+  // omega_dot = I^-1 (R^T tau - w x I w)
+  const VF tb_x = R[0] * T_x + R[3] * T_y + R[6] * T_z;
+  const VF tb_y = R[1] * T_x + R[4] * T_y + R[7] * T_z;
+  const VF tb_z = R[2] * T_x + R[5] * T_y + R[8] * T_z;
+  const VF Iw_x = I[0] * s.wx + I[1] * s.wy + I[2] * s.wz;
+  const VF Iw_y = I[3] * s.wx + I[4] * s.wy + I[5] * s.wz;
+  const VF Iw_z = I[6] * s.wx + I[7] * s.wy + I[8] * s.wz;
+  const VF e_x = tb_x - (s.wy * Iw_z - s.wz * Iw_y);
+  const VF e_y = tb_y - (s.wz * Iw_x - s.wx * Iw_z);
+  const VF e_z = tb_z - (s.wx * Iw_y - s.wy * Iw_x);
+  s.vx += (F_x * inv_mass) * dt;
+  s.vy += (F_y * inv_mass) * dt;
+  s.vz += (F_z * inv_mass) * dt;
+  s.px += s.vx * dt;
+  s.py += s.vy * dt;
+  s.pz += s.vz * dt;
+  s.wx += (I_inv[0] * e_x + I_inv[1] * e_y + I_inv[2] * e_z) * dt;
+  s.wy += (I_inv[3] * e_x + I_inv[4] * e_y + I_inv[5] * e_z) * dt;
+  s.wz += (I_inv[6] * e_x + I_inv[7] * e_y + I_inv[8] * e_z) * dt;
+  {
+    // R <- R exp([theta]x), theta = omega dt: exp = I + a K + b K^2, K^2 = theta theta^T - t2 I,
+    // a = sin(t)/t, b = (1 - cos t)/t^2 by their Taylor series to t^8 (truncation below 3e-11
+    // for t <= 0.5 rad); lanes beyond that take the exact formula.
+    const VF tx = s.wx * dt, ty = s.wy * dt, tz = s.wz * dt;
+    const VF t2 = tx * tx + ty * ty + tz * tz;
+    VF a = 1.0f + t2 * (-1.0f / 6 + t2 * (1.0f / 120 + t2 * (-1.0f / 5040 + t2 * (1.0f / 362880))));
+    VF b =
+        0.5f + t2 * (-1.0f / 24 + t2 * (1.0f / 720 + t2 * (-1.0f / 40320 + t2 * (1.0f / 3628800))));
+    if (const uint32_t large = simd::lane_bits(~(t2 <= 0.25f))) {  // also NaN
+      for (int l = 0; l < kLanes; ++l) {
+        if (!(large >> l & 1u)) continue;
+        const double q2 = t2[l], q = std::sqrt(q2);
+        a[l] = f(std::sin(q) / q);
+        b[l] = f((1.0 - std::cos(q)) / q2);
+      }
+    }
+    const VF bxy = b * tx * ty, bxz = b * tx * tz, byz = b * ty * tz;
+    const VF E00 = 1.0f + b * (tx * tx - t2), E11 = 1.0f + b * (ty * ty - t2),
+             E22 = 1.0f + b * (tz * tz - t2);
+    const VF E01 = bxy - a * tz, E10 = bxy + a * tz;
+    const VF E02 = bxz + a * ty, E20 = bxz - a * ty;
+    const VF E12 = byz - a * tx, E21 = byz + a * tx;
+    for (int r = 0; r < 3; ++r) {
+      const VF r0 = R[3 * r], r1 = R[3 * r + 1], r2 = R[3 * r + 2];
+      s.R[3 * r + 0] = r0 * E00 + r1 * E10 + r2 * E20;
+      s.R[3 * r + 1] = r0 * E01 + r1 * E11 + r2 * E21;
+      s.R[3 * r + 2] = r0 * E02 + r1 * E12 + r2 * E22;
+    }
+  }
+  s.steps += 1;
+  // Phases: lift-off plans the foothold from s_{t+1}, touch-down places the foot.
+  {
+    const VF bv_x = R[0] * s.vx + R[3] * s.vy + R[6] * s.vz;  // R^T v
+    const VF bv_y = R[1] * s.vx + R[4] * s.vy + R[7] * s.vz;
+    const VF bv_z = R[2] * s.vx + R[5] * s.vy + R[8] * s.vz;
+    for (int i = 0; i < n; ++i) {
+      VI k = s.phase[i] + 1;
+      k = select(k == T, VI{}, k);
+      s.phase[i] = k;
+      const VI lift = swing > 0 ? (k == 0) : VI{};
+      const VI down = ~lift & (k == swing);
+      if (simd::lane_bits(lift)) {
+        const VF qx = nom[i][0] + k_foot * bv_x, qy = nom[i][1] + k_foot * bv_y,
+                 qz = nom[i][2] + k_foot * bv_z;
+        s.next_x[i] = select(lift, s.px + (R[0] * qx + R[1] * qy + R[2] * qz), s.next_x[i]);
+        s.next_y[i] = select(lift, s.py + (R[3] * qx + R[4] * qy + R[5] * qz), s.next_y[i]);
+      }
+      s.foot_x[i] = select(down, s.next_x[i], s.foot_x[i]);
+      s.foot_y[i] = select(down, s.next_y[i], s.foot_y[i]);
+      s.stance[i] = (s.stance[i] & ~lift) | down;
+    }
+  }
+
+  // --- 4. episode rules and sums on s_{t+1} (run_episode).
+  derive(s);
+  {
+    VF z = VF{};  // 0 where finite, NaN otherwise
+    const VF* fields[] = {&s.px, &s.py, &s.pz, &s.vx, &s.vy, &s.vz, &s.wx, &s.wy, &s.wz};
+    for (const VF* v : fields) z += *v * 0.0f;
+    for (int k = 0; k < 9; ++k) z += s.R[k] * 0.0f;
+    invalid = ~(z == 0.0f);
+  }
+  const VF x = s.px - x0, y = s.py - y0, dz = s.pz - z_start;
+  VF box = VF{};
+  VI any_out = VI{};
+  for (int i = 0; i < n; ++i) any_out |= s.outside[i] & s.stance[i];
+  if (simd::lane_bits(any_out)) {
+    for (int i = 0; i < n; ++i) {
+      const VF ex = vmax(simd::vabs(s.off_x[i]) - half[0], VF{});
+      const VF ey = vmax(simd::vabs(s.off_y[i]) - half[1], VF{});
+      const VF ez = vmax(simd::vabs(s.off_z[i]) - half[2], VF{});
+      box += select(s.stance[i], simd::vsqrt(ex * ex + ey * ey + ez * ez), VF{});
+    }
+  }
+  const VI fallen = (s.pz < f(rules.min_height_m)) | (simd::vabs(s.ea) > f(rules.max_tilt_rad)) |
+                    (simd::vabs(s.eb) > f(rules.max_tilt_rad));
+  s.s_xx += x * x;
+  s.s_yy += y * y;
+  s.s_xy += x * y;
+  s.s_cos += s.cos_yaw;
+  s.s_sin += s.sin_yaw;
+  s.s_tilt2 += s.ea * s.ea + s.eb * s.eb;
+  s.s_height2 += dz * dz;
+  s.s_box += box;
+  s.s_fallen -= fallen;  // masks are -1
+  terminated = VI{};
+  if (rules.on_fall == ViolationRule::terminate) terminated |= fallen;
+  if (rules.on_box == ViolationRule::terminate) terminated |= box > 0.0f;
+  return simd::lane_bits(invalid | terminated | (s.steps == rules.steps));
+}
+
+namespace {
+
+// Writes lane l of every field of `from` into `to`.
+void copy_lane(Lanes& to, const Lanes& from, int l) {
+  auto* t = reinterpret_cast<unsigned char*>(&to);
+  const auto* s = reinterpret_cast<const unsigned char*>(&from);
+  for (size_t off = 0; off < sizeof(Lanes); off += sizeof(VF)) {
+    std::memcpy(t + off + 4 * l, s + off + 4 * l, 4);
+  }
+}
+
+float lane(const VF& v, int l) {
+  return v[l];
+}
+int lane(const VI& v, int l) {
+  return v[l];
+}
+
+// Flush denormals to zero for the lifetime of the guard (decaying float quantities would
+// otherwise hit the slow denormal path; values below 1e-38 do not matter here).
+class FlushDenormals {
+ public:
+  FlushDenormals() {
+#if defined(__SSE__)
+    saved_ = _mm_getcsr();
+    _mm_setcsr(saved_ | 0x8040);  // FTZ | DAZ
+#endif
+  }
+  ~FlushDenormals() {
+#if defined(__SSE__)
+    _mm_setcsr(saved_);
+#endif
+  }
+  FlushDenormals(const FlushDenormals&) = delete;
+  FlushDenormals& operator=(const FlushDenormals&) = delete;
+
+ private:
+  unsigned saved_ = 0;
+};
+
+}  // namespace
+
+BatchedEvaluator::BatchedEvaluator(const SrbdWorld& world, int num_cells, int threads)
+    : world_(world), num_cells_(num_cells), threads_(threads) {
+  if (threads < 1) throw std::invalid_argument("evaluator: threads must be >= 1");
+  if (num_cells < 1) throw std::invalid_argument("evaluator: cells must be >= 1");
+  const SrbdSetup& setup = world.setup();
+  const SrbdModel& model = world.model();
+  const SrbdModelParameters& p = model.parameters();
+  const Gait& g = model.gait();
+  const ForceMapping& m = world.runner().mapping();
+  auto k = std::make_unique<BatchedKernel>();
+  k->n = p.num_feet;
+  k->dt = f(p.options.dt_s);
+  k->mass = f(p.mass);
+  k->inv_mass = f(1.0 / p.mass);
+  k->gravity = f(p.options.gravity);
+  k->mu = f(p.options.mu);
+  k->fn_min = f(p.options.normal_force_min);
+  k->fn_max = f(p.options.normal_force_max);
+  if (!(k->fn_min >= 0)) {
+    // The projection zeroes an inactive foot through ft = mu fz = 0; a negative minimum would
+    // let inactive feet pull.
+    throw std::invalid_argument("batched evaluator: model.normal_force_min < 0 is not implemented");
+  }
+  if (!(p.options.mu >= 0)) {
+    throw std::invalid_argument("batched evaluator: model.mu < 0 is not implemented");
+  }
+  k->k_foot = f(p.options.k_foot_s);
+  for (int a = 0; a < 3; ++a) k->half[a] = f(p.options.box_half_extent[a]);
+  k->unload = p.options.unload_outside_box;
+  const Eigen::Matrix3d I_inv = p.inertia_body.inverse();
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) {
+      k->I[3 * r + c] = f(p.inertia_body(r, c));
+      k->I_inv[3 * r + c] = f(I_inv(r, c));
+    }
+  }
+  for (int i = 0; i < k->n; ++i) {
+    for (int a = 0; a < 3; ++a) k->nom[i][a] = f(p.nominal_foot_body[i][a]);
+  }
+  k->z_start = f(p.start_height);
+  k->T = g.cycle_steps;
+  k->swing = g.swing_steps;
+  k->shape = world.runner().shape();
+  k->P = k->shape.num_params();
+  k->f0 = f(world.runner().baseline_normal_force());
+  k->residual = f(m.residual);
+  k->ft_scale = f(m.tangential_ratio * p.options.mu);
+  k->att_kp = f(m.attitude_kp);
+  k->att_kd = f(m.attitude_kd);
+  k->attitude = m.attitude_kp > 0 || m.attitude_kd > 0;
+  k->vertical = m.attitude_vertical && k->attitude;
+  k->yaw_kd = f(m.yaw_kd);
+  k->yaw_damper = m.yaw_kd > 0;
+  k->h_kp = f(m.height_kp);
+  k->h_kd = f(m.height_kd);
+  k->rules = setup.rules;
+  k->weights = setup.weights;
+  k->num_cells = num_cells;
+  if (k->rules.steps < 1) throw std::invalid_argument("batched evaluator: episode.steps < 1");
+
+  const SrbdState s0 = model.initial_state();
+  for (int i = 0; i < k->n; ++i) {
+    if (s0.feet[i].position_world.z() != 0.0) {
+      throw std::invalid_argument("batched evaluator: feet off the ground at the start");
+    }
+  }
+  k->x0 = f(s0.p_world.x());
+  k->y0 = f(s0.p_world.y());
+  Lanes& in = k->init;
+  std::memset(&in, 0, sizeof in);
+  in.px = splat(f(s0.p_world.x()));
+  in.py = splat(f(s0.p_world.y()));
+  in.pz = splat(f(s0.p_world.z()));
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) in.R[3 * r + c] = splat(f(s0.R_world_body(r, c)));
+  }
+  for (int i = 0; i < k->n; ++i) {
+    in.foot_x[i] = splat(f(s0.feet[i].position_world.x()));
+    in.foot_y[i] = splat(f(s0.feet[i].position_world.y()));
+    in.next_x[i] = splat(f(s0.feet[i].next_foothold_world.x()));
+    in.next_y[i] = splat(f(s0.feet[i].next_foothold_world.y()));
+    in.phase[i] = splat_i(s0.feet[i].phase % g.cycle_steps);
+    in.stance[i] = splat_i(s0.feet[i].stance ? -1 : 0);
+  }
+  k->derive(in);
+  kernel_ = std::move(k);
+}
+
+BatchedEvaluator::~BatchedEvaluator() = default;
+
+int BatchedEvaluator::num_params() const {
+  return kernel_->P;
+}
+
+int BatchedEvaluator::lanes() {
+  return kLanes;
+}
+
+void BatchedEvaluator::evaluate(std::span<const float> genomes, std::span<Evaluation> out) {
+  const BatchedKernel& k = *kernel_;
+  const size_t P = static_cast<size_t>(k.P);
+  const size_t n = out.size();
+  if (genomes.size() != n * P) throw std::invalid_argument("evaluator: genome batch size mismatch");
+  // Every lane takes the next genome from one counter; a genome's result depends only on the
+  // genome, so the hand-out order does not matter.
+  std::atomic<size_t> next{0};
+  auto work = [&] {
+    FlushDenormals ftz;
+    auto lanes = std::make_unique<Lanes>(k.init);
+    std::vector<Slot> w(P);
+    int genome[kLanes];
+    int active = 0;
+    auto load = [&](int l) {
+      const size_t gi = next.fetch_add(1);
+      copy_lane(*lanes, k.init, l);
+      if (gi < n) {
+        genome[l] = static_cast<int>(gi);
+        const float* g = genomes.data() + gi * P;
+        for (size_t j = 0; j < P; ++j) set_lane(w[j].v, l, g[j]);
+        ++active;
+      } else {
+        genome[l] = -1;  // idle: stands still with zero weights
+        for (size_t j = 0; j < P; ++j) set_lane(w[j].v, l, 0.0f);
+      }
+    };
+    for (int l = 0; l < kLanes; ++l) load(l);
+    VI invalid, terminated;
+    while (active > 0) {
+      uint32_t done = k.step(*lanes, w.data(), invalid, terminated);
+      while (done) {
+        const int l = __builtin_ctz(done);
+        done &= done - 1;
+        if (genome[l] < 0) {  // an idle lane reaching the episode length: restart it
+          copy_lane(*lanes, k.init, l);
+          continue;
+        }
+        const Lanes& s = *lanes;
+        Evaluation e;
+        e.steps = lane(s.steps, l);
+        if (!lane(invalid, l)) {
+          EpisodeSums sums;
+          sums.steps = e.steps;
+          sums.xx = lane(s.s_xx, l);
+          sums.yy = lane(s.s_yy, l);
+          sums.xy = lane(s.s_xy, l);
+          sums.cos_yaw = lane(s.s_cos, l);
+          sums.sin_yaw = lane(s.s_sin, l);
+          sums.tilt2 = lane(s.s_tilt2, l);
+          sums.height2 = lane(s.s_height2, l);
+          sums.box = lane(s.s_box, l);
+          sums.fallen_steps = lane(s.s_fallen, l);
+          sums.lost_steps = lane(terminated, l) ? k.rules.steps - e.steps : 0;
+          e.valid = true;
+          e.final_x = static_cast<double>(lane(s.px, l)) - k.x0;
+          e.final_y = static_cast<double>(lane(s.py, l)) - k.y0;
+          e.final_yaw = std::atan2(static_cast<double>(lane(s.R[3], l)), lane(s.R[0], l));
+          e.heading = std::atan2(e.final_y, e.final_x);
+          e.cell = heading_cell(e.heading, k.num_cells);
+          e.fitness = episode_fitness(sums, e.final_x, e.final_y, k.rules.steps, k.weights);
+        }
+        out[static_cast<size_t>(genome[l])] = e;
+        --active;
+        load(l);
+      }
+    }
+  };
+  if (threads_ == 1 || n <= static_cast<size_t>(kLanes)) {
+    work();
+    return;
+  }
+  std::vector<std::jthread> pool;
+  pool.reserve(threads_ - 1);
+  for (int t = 1; t < threads_; ++t) pool.emplace_back(work);
+  work();
+}
+
+}  // namespace evoloco
