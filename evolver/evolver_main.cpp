@@ -15,9 +15,9 @@
 #include "core/srbd/srbd_config.h"
 #include "core/transport/lcm_bus.h"
 #include "evolver/evolver_run.h"
+#include "evolver/make_evaluator.h"
 #include "evolver/output_files.h"
 #include "evolver/progress_publisher.h"
-#include "evolver/scalar_evaluator.h"
 
 namespace {
 
@@ -54,6 +54,8 @@ int main(int argc, char** argv) {
         "budget-s", po::value<double>()->default_value(60), "s of wall time (0: none)")(
         "budget-evals", po::value<int64_t>()->default_value(0), "episodes (0: none)")(
         "threads", po::value<int>()->default_value(2), "evaluation threads")(
+        "evaluator", po::value<std::string>()->default_value("batched"),
+        "batched (SIMD lanes, the default) or scalar (the reference)")(
         "out", po::value<std::string>()->default_value("out/evolver"), "output folder")(
         "resume", po::value<bool>()->default_value(false)->implicit_value(true),
         "continue from OUT/checkpoint.bin when it exists")(
@@ -104,7 +106,12 @@ int main(int argc, char** argv) {
 
     const PolicyShape shape = world.runner().shape();
     MapElites me(mes, shape.num_params());
-    ScalarEvaluator evaluator(world, mes.num_cells, threads);
+    const std::string evaluator_kind = cfg.get<std::string>("evaluator");
+    if (evaluator_kind != "batched" && evaluator_kind != "scalar") {
+      cfg.fail("evaluator", "must be batched or scalar");
+    }
+    const auto evaluator_ptr = make_evaluator(evaluator_kind, world, mes.num_cells, threads);
+    BatchEvaluator& evaluator = *evaluator_ptr;
     RunOptions ro;
     ro.seed = cfg.get<uint64_t>("seed");
     ro.budget_s = cfg.get_in_range<double>("budget-s", 0.0, 1e9);
@@ -136,10 +143,10 @@ int main(int argc, char** argv) {
 
     std::printf(
         "evoloco-evolver: gait %s, %d feet, policy %d-%d-%d (%d parameters), %d cells, "
-        "batch %d, seed %llu, %d threads%s\n",
+        "batch %d, seed %llu, %d threads, %s evaluator%s\n",
         setup.gait.name.c_str(), world.model().num_feet(), shape.num_inputs, shape.num_hidden,
         shape.num_outputs, shape.num_params(), mes.num_cells, mes.batch,
-        static_cast<unsigned long long>(ro.seed), threads,
+        static_cast<unsigned long long>(ro.seed), threads, evaluator_kind.c_str(),
         run.resumed() ? ", resumed from checkpoint" : "");
     std::fflush(stdout);
 

@@ -8,6 +8,7 @@
 
 #include "core/archive/archive_file.h"
 #include "core/srbd/srbd_config.h"
+#include "evolver/make_evaluator.h"
 #include "evolver/scalar_evaluator.h"
 #include "tests/support/subprocess.h"
 
@@ -40,9 +41,10 @@ MapElitesSettings small_settings() {
 
 archive_t run_to_end(const SrbdWorld& world, int threads, int64_t budget_evals,
                      const std::filesystem::path& checkpoint = {}, bool resume = false,
-                     RunCounters* counters = nullptr) {
+                     RunCounters* counters = nullptr, const std::string& evaluator = "scalar") {
   MapElites me(small_settings(), world.runner().shape().num_params());
-  ScalarEvaluator ev(world, me.settings().num_cells, threads);
+  const auto evp = make_evaluator(evaluator, world, me.settings().num_cells, threads);
+  BatchEvaluator& ev = *evp;
   RunOptions o;
   o.seed = 42;
   o.budget_evals = budget_evals;
@@ -75,6 +77,30 @@ TEST(EvolverRun, SameArchiveForOneOrTwoThreads) {
   EXPECT_EQ(a1.archive_id, a2.archive_id);
   EXPECT_EQ(c1.steps, c2.steps);
   EXPECT_EQ(encode_archive(a1), encode_archive(a2));
+}
+
+// The batched evaluator (the evolver's default) keeps the run independent of the thread count.
+TEST(EvolverRun, SameArchiveForOneOrTwoThreadsBatched) {
+  const SrbdWorld world(short_setup());
+  RunCounters c1, c2;
+  const archive_t a1 = run_to_end(world, 1, 1280, {}, false, &c1, "batched");
+  const archive_t a2 = run_to_end(world, 2, 1280, {}, false, &c2, "batched");
+  int filled = 0;
+  for (const auto& c : a1.cells) filled += c.filled ? 1 : 0;
+  EXPECT_GT(filled, 5);
+  EXPECT_EQ(c1.steps, c2.steps);
+  EXPECT_EQ(encode_archive(a1), encode_archive(a2));
+}
+
+TEST(EvolverRun, ResumeEqualsUninterruptedBatched) {
+  const SrbdWorld world(short_setup());
+  testing::ScratchDir dir("evolver_resume_batched");
+  const auto ckpt = dir.path() / "checkpoint.bin";
+  const archive_t whole = run_to_end(world, 2, 1024, {}, false, nullptr, "batched");
+  const archive_t half = run_to_end(world, 2, 512, ckpt, true, nullptr, "batched");
+  EXPECT_NE(half.archive_id, whole.archive_id);
+  const archive_t resumed = run_to_end(world, 1, 1024, ckpt, true, nullptr, "batched");
+  EXPECT_EQ(encode_archive(resumed), encode_archive(whole));
 }
 
 TEST(EvolverRun, ResumeEqualsUninterrupted) {

@@ -1,0 +1,211 @@
+// evoloco-bench: policy steps per second of the scalar reference and the batched evaluator,
+// for 1 and 2 threads, on policies that run the whole episode (elites of a short seeded
+// evolution whose episodes run every step, repeated to fill the set) and on random policies
+// (uniform in map_elites.init_range; they fall early, so episodes/s overstates the work).
+// Prints a table and writes the figures to --json FILE (key steps_per_s: batched, 2 threads,
+// whole-episode policies).
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "core/config/config.h"
+#include "core/srbd/srbd_config.h"
+#include "evolver/batched_evaluator.h"
+#include "evolver/evolver_run.h"
+#include "evolver/make_evaluator.h"
+#include "evolver/rng.h"
+
+namespace {
+
+using namespace evoloco;
+
+struct Row {
+  std::string evaluator, set;
+  int threads = 0;
+  int64_t episodes = 0, steps = 0;
+  double seconds = 0;
+  double steps_per_s() const { return steps / seconds; }
+};
+
+// Best of `repeat` timed evaluations of the whole set.
+Row measure(const std::string& kind, const std::string& set, int threads, const SrbdWorld& world,
+            int num_cells, const std::vector<float>& genomes, int repeat) {
+  const auto ev = make_evaluator(kind, world, num_cells, threads);
+  const size_t n = genomes.size() / ev->num_params();
+  std::vector<Evaluation> out(n);
+  Row r{kind, set, threads, static_cast<int64_t>(n), 0, 1e30};
+  for (int k = 0; k < repeat; ++k) {
+    const auto t0 = std::chrono::steady_clock::now();
+    ev->evaluate(genomes, out);
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    r.seconds = std::min(r.seconds, s);
+  }
+  for (const auto& e : out) r.steps += e.steps;
+  return r;
+}
+
+std::vector<float> repeat_to(const std::vector<float>& pool, size_t P, size_t n) {
+  std::vector<float> g(n * P);
+  const size_t m = pool.size() / P;
+  for (size_t i = 0; i < n; ++i) {
+    std::copy_n(pool.begin() + static_cast<std::ptrdiff_t>((i % m) * P), P,
+                g.begin() + static_cast<std::ptrdiff_t>(i * P));
+  }
+  return g;
+}
+
+std::string load_text() {
+  std::ifstream in("/proc/loadavg");
+  std::string a, b, c;
+  in >> a >> b >> c;
+  return a + " " + b + " " + c;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return evoloco::run_main("evoloco-bench", [&] {
+    Config cfg("evoloco-bench",
+               "Steps per second of the scalar and batched evaluators (1 and 2 threads) on "
+               "whole-episode and random policies.",
+               "config/evolver/trot.ini");
+    cfg.options().add_options()("genomes", po::value<int>()->default_value(4096),
+                                "episodes per batched measurement")(
+        "scalar-genomes", po::value<int>()->default_value(256), "episodes per scalar measurement")(
+        "repeat", po::value<int>()->default_value(3), "timed runs per row (best is kept)")(
+        "evolve-evals", po::value<int64_t>()->default_value(40000),
+        "episodes of the seeded evolution that provides whole-episode elites")(
+        "json", po::value<std::string>()->default_value(""), "write the figures to this file")(
+        "seed", po::value<uint64_t>()->default_value(1), "seed of the evolution and random set")(
+        // Keys of the evolver configs that the bench reads or accepts.
+        "budget-s", po::value<double>()->default_value(0), "(evolver key, ignored)")(
+        "threads", po::value<int>()->default_value(2), "(evolver key, ignored: 1 and 2 run)")(
+        "out", po::value<std::string>()->default_value(""), "(evolver key, ignored)")(
+        "map_elites.cells", po::value<int>()->default_value(180), "heading cells")(
+        "map_elites.batch", po::value<int>()->default_value(256), "genomes per generation")(
+        "map_elites.sigma_iso", po::value<double>()->default_value(0.01), "Iso+LineDD")(
+        "map_elites.sigma_line", po::value<double>()->default_value(0.2), "Iso+LineDD")(
+        "map_elites.bounds", po::value<std::string>()->default_value("-1 1"), "parameter range")(
+        "map_elites.init_range", po::value<std::string>()->default_value("-0.1 0.1"),
+        "range of random solutions")("map_elites.random_fraction",
+                                     po::value<double>()->default_value(0.1), "random infill")(
+        "map_elites.fitness_offset", po::value<double>()->default_value(-10), "QD offset");
+    add_srbd_options(cfg.options());
+    if (!cfg.parse(argc, argv)) return 0;
+    const SrbdSetup setup = srbd_setup(cfg);
+    const SrbdWorld world(setup);
+    const int P = world.runner().shape().num_params();
+    const int num_cells = cfg.get_in_range<int>("map_elites.cells", 1, 100000);
+    const int n_batched = cfg.get_in_range<int>("genomes", 1, 10000000);
+    const int n_scalar = cfg.get_in_range<int>("scalar-genomes", 1, 10000000);
+    const int repeat = cfg.get_in_range<int>("repeat", 1, 1000);
+    const auto init = cfg.get_numbers("map_elites.init_range", 2);
+    const uint64_t seed = cfg.get<uint64_t>("seed");
+
+    // Whole-episode policies: elites of a short evolution that run all steps in the scalar
+    // reference.
+    MapElitesSettings mes;
+    mes.num_cells = num_cells;
+    mes.batch = cfg.get_in_range<int>("map_elites.batch", 1, 1000000);
+    MapElites me(mes, P);
+    {
+      const auto ev = make_evaluator("batched", world, num_cells, 2);
+      RunOptions ro;
+      ro.seed = seed;
+      ro.budget_evals = cfg.get_in_range<int64_t>("evolve-evals", 1, int64_t{1} << 40);
+      EvolverRun(me, *ev, ro).run();
+    }
+    std::vector<float> whole;
+    const auto scalar = make_evaluator("scalar", world, num_cells, 2);
+    {
+      std::vector<float> elites;
+      for (const auto& e : me.cells()) {
+        if (e.filled) elites.insert(elites.end(), e.params.begin(), e.params.end());
+      }
+      std::vector<Evaluation> out(elites.size() / P);
+      scalar->evaluate(elites, out);
+      for (size_t i = 0; i < out.size(); ++i) {
+        if (out[i].valid && out[i].steps == setup.rules.steps) {
+          whole.insert(whole.end(), elites.begin() + static_cast<std::ptrdiff_t>(i * P),
+                       elites.begin() + static_cast<std::ptrdiff_t>((i + 1) * P));
+        }
+      }
+      std::printf("evoloco-bench: %s, %d elites after %lld episodes, %zu run all %d steps\n",
+                  setup.gait.name.c_str(), me.coverage(),
+                  static_cast<long long>(cfg.get<int64_t>("evolve-evals")), whole.size() / P,
+                  setup.rules.steps);
+    }
+    if (whole.empty()) throw std::runtime_error("no elite runs the whole episode; evolve longer");
+    std::vector<float> random(static_cast<size_t>(n_batched) * P);
+    for (int i = 0; i < n_batched; ++i) {
+      Rng rng = Rng::stream(seed, 1u << 30, static_cast<uint64_t>(i));
+      for (int j = 0; j < P; ++j)
+        random[static_cast<size_t>(i) * P + j] = static_cast<float>(rng.uniform(init[0], init[1]));
+    }
+    const std::vector<float> whole_b = repeat_to(whole, P, n_batched);
+    const std::vector<float> whole_s = repeat_to(whole, P, n_scalar);
+    const std::vector<float> random_s(
+        random.begin(),
+        random.begin() + static_cast<std::ptrdiff_t>(std::min(n_scalar, n_batched) * P));
+
+    const std::string load_before = load_text();
+    std::vector<Row> rows;
+    for (int threads : {1, 2}) {
+      rows.push_back(measure("scalar", "whole", threads, world, num_cells, whole_s, repeat));
+      rows.push_back(measure("batched", "whole", threads, world, num_cells, whole_b, repeat));
+      rows.push_back(measure("scalar", "random", threads, world, num_cells, random_s, repeat));
+      rows.push_back(measure("batched", "random", threads, world, num_cells, random, repeat));
+    }
+    const std::string load_after = load_text();
+    const double T = setup.rules.steps;
+    std::printf("load average before %s, after %s\n", load_before.c_str(), load_after.c_str());
+    std::printf("%-8s %-7s %7s %9s %11s %8s %12s %14s %12s\n", "eval", "set", "threads", "episodes",
+                "steps", "s", "steps/s", "full-ep eq/s", "episodes/s");
+    for (const Row& r : rows) {
+      std::printf("%-8s %-7s %7d %9lld %11lld %8.3f %11.2fM %14.0f %12.0f\n", r.evaluator.c_str(),
+                  r.set.c_str(), r.threads, static_cast<long long>(r.episodes),
+                  static_cast<long long>(r.steps), r.seconds, r.steps_per_s() / 1e6,
+                  r.steps_per_s() / T, r.episodes / r.seconds);
+    }
+    auto find = [&](const std::string& e, const std::string& set, int threads) {
+      for (const Row& r : rows) {
+        if (r.evaluator == e && r.set == set && r.threads == threads) return r;
+      }
+      throw std::logic_error("bench: missing row");
+    };
+    const Row best = find("batched", "whole", 2), ref = find("scalar", "whole", 2);
+    std::printf(
+        "batched / scalar (whole episodes, 2 threads): %.1fx; %.1f M steps/s = %.0f "
+        "full episodes/s\n",
+        best.steps_per_s() / ref.steps_per_s(), best.steps_per_s() / 1e6, best.steps_per_s() / T);
+    const std::string json = cfg.get<std::string>("json");
+    if (!json.empty()) {
+      std::ofstream o(json);
+      if (!o) throw std::runtime_error("bench: cannot write '" + json + "'");
+      o.precision(10);
+      o << "{\n  \"steps_per_s\": " << best.steps_per_s()
+        << ",\n  \"full_episodes_per_s\": " << best.steps_per_s() / T
+        << ",\n  \"scalar_steps_per_s\": " << ref.steps_per_s()
+        << ",\n  \"steps_per_episode\": " << setup.rules.steps << ",\n  \"gait\": \""
+        << setup.gait.name << "\",\n  \"whole_episode_policies\": " << whole.size() / P
+        << ",\n  \"lanes\": " << BatchedEvaluator::lanes() << ",\n  \"load_before\": \""
+        << load_before << "\",\n  \"load_after\": \"" << load_after << "\",\n  \"rows\": [";
+      for (size_t i = 0; i < rows.size(); ++i) {
+        const Row& r = rows[i];
+        o << (i ? "," : "") << "\n    {\"evaluator\": \"" << r.evaluator << "\", \"set\": \""
+          << r.set << "\", \"threads\": " << r.threads << ", \"episodes\": " << r.episodes
+          << ", \"steps\": " << r.steps << ", \"seconds\": " << r.seconds
+          << ", \"steps_per_s\": " << r.steps_per_s()
+          << ", \"full_episodes_per_s\": " << r.steps_per_s() / T
+          << ", \"episodes_per_s\": " << r.episodes / r.seconds << "}";
+      }
+      o << "\n  ]\n}\n";
+      if (!o) throw std::runtime_error("bench: writing '" + json + "' failed");
+      std::printf("wrote %s\n", json.c_str());
+    }
+    return 0;
+  });
+}
