@@ -316,8 +316,9 @@ const joint_command_t& Controller::tick(const robot_state_t& s) {
 void Controller::start_walk(const robot_state_t& s, int cell) {
   const BasePose measured = base_pose_of(s);
   const archive_cell_t& c = archive_->cells[cell];
-  reference_->start(c.params, measured.pos_world.x(), measured.pos_world.y(),
-                    yaw_of(measured.rot_world), params_.closed_loop);
+  reference_->start(
+      c.params, measured.pos_world.x(), measured.pos_world.y(), yaw_of(measured.rot_world),
+      params_.closed_loop ? params_.closed_loop_gain : 0.0, params_.closed_loop_channels);
   ik_base_.pos_world = reference_->sample().base_pos_world;
   ik_base_.rot_world = reference_->sample().base_rot_world;
   q_d_ = q_stand_;

@@ -35,7 +35,9 @@ struct ControllerParams {
   double stand_up_s = 1.5;     // duration of the stand-up move
   double stop_settle_s = 0.5;  // base settling time when stopping
   double swing_clearance_m = 0.15;
-  bool closed_loop = false;        // re-synchronise the SRBD with the measured base
+  bool closed_loop = false;       // re-synchronise the SRBD with the measured base
+  double closed_loop_gain = 1.0;  // fraction of the way to the measured state, per SRBD step
+  ClosedLoopChannels closed_loop_channels;
   double max_tilt_rad = 0.8;       // fault beyond this trunk tilt
   double min_base_height_m = 0.2;  // fault below this trunk height
   double damping_kd = 2.0;         // N m s/rad, own damping command (when not relying on the robot)

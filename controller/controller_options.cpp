@@ -1,5 +1,7 @@
 #include "controller/controller_options.h"
 
+#include <sstream>
+
 namespace evoloco {
 
 void add_controller_options(po::options_description& o) {
@@ -29,11 +31,36 @@ void add_controller_options(po::options_description& o) {
       "reference.swing_clearance", po::value<double>()->default_value(0.15), "m, swing apex")(
       "reference.closed_loop", po::value<bool>()->default_value(false),
       "re-synchronise the SRBD state with the measured base every SRBD step")(
+      "reference.closed_loop_gain", po::value<double>()->default_value(1.0),
+      "closed loop: fraction (0, 1] of the way to the measured state per SRBD step")(
+      "reference.closed_loop_channels",
+      po::value<std::string>()->default_value("position velocity yaw yaw_rate"),
+      "closed loop: what is fed back, any of position velocity yaw yaw_rate")(
       "faults.max_tilt", po::value<double>()->default_value(0.8), "rad, trunk tilt -> damping")(
       "faults.min_height", po::value<double>()->default_value(0.2), "m, trunk height -> damping");
 }
 
 namespace {
+ClosedLoopChannels closed_loop_channels(const Config& c, const std::string& key) {
+  ClosedLoopChannels ch{false, false, false, false};
+  std::istringstream words(c.get<std::string>(key));
+  std::string w;
+  while (words >> w) {
+    if (w == "position")
+      ch.position = true;
+    else if (w == "velocity")
+      ch.velocity = true;
+    else if (w == "yaw")
+      ch.yaw = true;
+    else if (w == "yaw_rate")
+      ch.yaw_rate = true;
+    else
+      c.fail(key, "unknown channel '" + w + "' (allowed: position velocity yaw yaw_rate)");
+  }
+  if (!(ch.position || ch.velocity || ch.yaw || ch.yaw_rate)) c.fail(key, "names no channel");
+  return ch;
+}
+
 Eigen::VectorXd per_joint(const Config& c, const std::string& key, const RobotModel& robot) {
   const std::vector<double> v = c.get_numbers(key);
   const int n = robot.num_joints(), per_leg = n / std::max(robot.num_legs(), 1);
@@ -74,6 +101,8 @@ ControllerParams controller_params(const Config& c, const RobotModel& robot,
   p.wbik.velocity_limit_scale = c.get_in_range<double>("wbik.velocity_limit_scale", 0.01, 10.0);
   p.swing_clearance_m = c.get_in_range<double>("reference.swing_clearance", 0.0, 1.0);
   p.closed_loop = c.get<bool>("reference.closed_loop");
+  p.closed_loop_gain = c.get_in_range<double>("reference.closed_loop_gain", 1e-6, 1.0);
+  p.closed_loop_channels = closed_loop_channels(c, "reference.closed_loop_channels");
   p.max_tilt_rad = c.get_in_range<double>("faults.max_tilt", 0.01, 3.2);
   p.min_base_height_m = c.get_in_range<double>("faults.min_height", -10.0, 10.0);
   return p;

@@ -1,6 +1,9 @@
 #include "controller/srbd_reference.h"
 
+#include <algorithm>
 #include <cmath>
+
+#include "core/srbd/descriptor.h"
 
 namespace evoloco {
 
@@ -27,11 +30,13 @@ Eigen::Matrix3d SrbdReference::to_world(const Eigen::Matrix3d& R_srbd) const {
 }
 
 void SrbdReference::start(std::span<const float> params, double anchor_x, double anchor_y,
-                          double anchor_yaw, bool closed_loop) {
+                          double anchor_yaw, double closed_loop_gain,
+                          const ClosedLoopChannels& feedback) {
   params_.assign(params.begin(), params.end());
   anchor_R_ = rz(anchor_yaw);
   anchor_p_ = Eigen::Vector3d(anchor_x, anchor_y, 0);
-  closed_loop_ = closed_loop;
+  closed_loop_gain_ = std::clamp(closed_loop_gain, 0.0, 1.0);
+  feedback_ = feedback;
   running_ = true;
   valid_ = true;
   t_s_ = 0;
@@ -58,9 +63,9 @@ void SrbdReference::srbd_step(const MeasuredBase* measured) {
   const double dt = model.parameters().options.dt_s;
   prev_ = next_;
   ++k_;
-  if (closed_loop_ && measured && k_ > 0) {
-    // Re-synchronise the horizontal motion with the measured robot: COM x, y and their
-    // velocities, and the yaw (rotation about world z) with its rate. Height, roll and pitch
+  if (closed_loop_gain_ > 0 && measured && k_ > 0) {
+    // Pull the horizontal motion towards the measured robot: COM x, y and their velocities,
+    // and the yaw (rotation about world z) with its rate. Height, roll and pitch
     // stay the SRBD's own: feeding back the robot's sag under joint compliance closes a loop
     // the policy never saw (the reference follows the sag, the robot follows the reference).
     const Eigen::Matrix3d R_meas_srbd = anchor_R_.transpose() * measured->rot_world;
@@ -70,15 +75,23 @@ void SrbdReference::srbd_step(const MeasuredBase* measured) {
         anchor_R_.transpose() * (measured->pos_world + com_offset_world - anchor_p_);
     const Eigen::Vector3d v_meas =
         anchor_R_.transpose() * (measured->linvel_world + omega_world.cross(com_offset_world));
-    prev_.p_world.head<2>() = p_meas.head<2>();
-    prev_.v_world.head<2>() = v_meas.head<2>();
+    const double g = closed_loop_gain_;
+    const double gp = feedback_.position ? g : 0.0;
+    prev_.p_world.head<2>() += gp * (p_meas - prev_.p_world).head<2>();
+    const double gv = feedback_.velocity ? g : 0.0;
+    prev_.v_world.head<2>() += gv * (v_meas - prev_.v_world).head<2>();
     const double yaw_meas = std::atan2(R_meas_srbd(1, 0), R_meas_srbd(0, 0));
     const double yaw_srbd = std::atan2(prev_.R_world_body(1, 0), prev_.R_world_body(0, 0));
-    prev_.R_world_body = Eigen::AngleAxisd(yaw_meas - yaw_srbd, Eigen::Vector3d::UnitZ()).matrix() *
-                         prev_.R_world_body;
+    const double gy = feedback_.yaw ? g : 0.0;
+    prev_.R_world_body =
+        Eigen::AngleAxisd(gy * wrap_angle(yaw_meas - yaw_srbd), Eigen::Vector3d::UnitZ()).matrix() *
+        prev_.R_world_body;
     const Eigen::Vector3d omega_srbd_world = prev_.R_world_body * prev_.omega_body;
-    const Eigen::Vector3d omega_mix(omega_srbd_world.x(), omega_srbd_world.y(),
-                                    (anchor_R_.transpose() * omega_world).z());
+    const double omega_z_meas = (anchor_R_.transpose() * omega_world).z();
+    const double gw = feedback_.yaw_rate ? g : 0.0;
+    const Eigen::Vector3d omega_mix(
+        omega_srbd_world.x(), omega_srbd_world.y(),
+        omega_srbd_world.z() + gw * (omega_z_meas - omega_srbd_world.z()));
     prev_.omega_body = prev_.R_world_body.transpose() * omega_mix;
   }
   if (!valid_) return;  // hold the last valid state

@@ -10,8 +10,9 @@
 // anchor (x, y, yaw) fixed when the walk starts, so a walk can start wherever the robot stands.
 //
 // Closed loop (beyond the paper): before each SRBD step the horizontal part of the body state
-// (COM x, y, their velocities, yaw and yaw rate) is replaced by the measured one, so the policy
-// reacts to where the robot really is and the footholds are planned from it.
+// (COM x, y, their velocities, yaw and yaw rate) is pulled towards the measured one (by a gain;
+// 1 replaces it), so the policy reacts to where the robot really is and the footholds are
+// planned from it.
 #include <algorithm>
 #include <span>
 #include <vector>
@@ -36,6 +37,14 @@ struct ReferenceSample {
   Eigen::Vector3d com_pos_world = Eigen::Vector3d::Zero();
 };
 
+// Which parts of the horizontal state the closed loop feeds back (all by default).
+struct ClosedLoopChannels {
+  bool position = true;  // COM x, y
+  bool velocity = true;  // COM vx, vy
+  bool yaw = true;
+  bool yaw_rate = true;
+};
+
 // Measured base for closed-loop re-synchronisation (trunk frame, as in robot_state_t).
 struct MeasuredBase {
   Eigen::Vector3d pos_world;
@@ -50,8 +59,10 @@ class SrbdReference {
   SrbdReference(const PolicyRunner& runner, const Eigen::Vector3d& com_body, double clearance_m);
 
   // Starts the policy: SRBD initial state placed at anchor (x, y, yaw) in the robot's world.
+  // closed_loop_gain in [0, 1]: 0 open loop; g pulls the SRBD's horizontal state a fraction g
+  // of the way to the measured one before each SRBD step (1: replace it).
   void start(std::span<const float> params, double anchor_x, double anchor_y, double anchor_yaw,
-             bool closed_loop);
+             double closed_loop_gain, const ClosedLoopChannels& feedback = {});
   bool running() const { return running_; }
   double time_s() const { return t_s_; }
   // Advances the control clock by dt_s (steps the SRBD when needed) and samples it.
@@ -81,7 +92,8 @@ class SrbdReference {
   double clearance_m_;
   std::vector<float> params_;
   bool running_ = false;
-  bool closed_loop_ = false;
+  double closed_loop_gain_ = 0;
+  ClosedLoopChannels feedback_;
   bool valid_ = true;
   double t_s_ = 0;  // control time since start
   int k_ = 0;       // SRBD step index of prev_

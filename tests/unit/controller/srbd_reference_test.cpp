@@ -38,7 +38,7 @@ TEST(SrbdReference, MatchesTheSrbdStatesAtItsStepsAndIsSmoothBetween) {
   const PolicyRunner& runner = world->runner();
   const auto params = small_random_policy(runner.shape(), 1);
   SrbdReference ref(runner, kComBody, 0.15);
-  ref.start(params, 0, 0, 0, false);
+  ref.start(params, 0, 0, 0, 0.0);
 
   // The same policy stepped directly.
   SrbdState s = runner.model().initial_state();
@@ -66,7 +66,7 @@ TEST(SrbdReference, SwingFeetLeaveAndLandOnTheirFootholdsWithClearance) {
   const PolicyRunner& runner = world->runner();
   const auto params = small_random_policy(runner.shape(), 2);
   SrbdReference ref(runner, kComBody, 0.15);
-  ref.start(params, 1.0, 2.0, 0.5, false);  // anchored away from the origin
+  ref.start(params, 1.0, 2.0, 0.5, 0.0);  // anchored away from the origin
   const double dt_ctrl = 0.001;
   std::array<bool, kMaxFeet> was_stance{};
   std::array<Eigen::Vector3d, kMaxFeet> last{};
@@ -101,7 +101,7 @@ TEST(SrbdReference, SwingFeetLeaveAndLandOnTheirFootholdsWithClearance) {
 TEST(SrbdReference, AnchorPlacesTheWalkWhereTheRobotStands) {
   const auto world = trot_world();
   SrbdReference ref(world->runner(), kComBody, 0.15);
-  ref.start(small_random_policy(world->runner().shape(), 3), 2.0, -1.0, M_PI / 2, false);
+  ref.start(small_random_policy(world->runner().shape(), 3), 2.0, -1.0, M_PI / 2, 0.0);
   const ReferenceSample& r = ref.sample();
   EXPECT_NEAR(r.com_pos_world.x(), 2.0, 1e-3);
   EXPECT_NEAR(r.com_pos_world.y(), -1.0, 1e-3);
@@ -111,7 +111,7 @@ TEST(SrbdReference, AnchorPlacesTheWalkWhereTheRobotStands) {
 TEST(SrbdReference, ClosedLoopTakesTheMeasuredHorizontalState) {
   const auto world = trot_world();
   SrbdReference ref(world->runner(), kComBody, 0.15);
-  ref.start(small_random_policy(world->runner().shape(), 4), 0, 0, 0, true);
+  ref.start(small_random_policy(world->runner().shape(), 4), 0, 0, 0, 1.0);
   MeasuredBase m;
   m.pos_world = Eigen::Vector3d(0.3, -0.2, 0.45);
   m.rot_world = Eigen::AngleAxisd(0.2, Eigen::Vector3d::UnitZ()).matrix();
@@ -124,6 +124,32 @@ TEST(SrbdReference, ClosedLoopTakesTheMeasuredHorizontalState) {
   EXPECT_NEAR(r.base_pos_world.y(), -0.2, 0.01);
   EXPECT_GT(std::abs(r.base_pos_world.z() - 0.45), 0.01);
   EXPECT_NEAR(std::atan2(r.base_rot_world(1, 0), r.base_rot_world(0, 0)), 0.2, 0.01);
+}
+
+TEST(SrbdReference, ClosedLoopGainAndChannelsChooseWhatIsFedBack) {
+  const auto world = trot_world();
+  const std::vector<float> params = small_random_policy(world->runner().shape(), 4);
+  MeasuredBase m;
+  m.pos_world = Eigen::Vector3d(0.3, -0.2, 0.45);
+  m.rot_world = Eigen::AngleAxisd(0.2, Eigen::Vector3d::UnitZ()).matrix();
+  m.linvel_world = Eigen::Vector3d::Zero();
+  m.angvel_body = Eigen::Vector3d::Zero();
+  const auto run = [&](double gain, const ClosedLoopChannels& ch) {
+    SrbdReference ref(world->runner(), kComBody, 0.15);
+    ref.start(params, 0, 0, 0, gain, ch);
+    for (int k = 0; k < 20; ++k) ref.advance(0.001, &m);
+    return ref.sample();
+  };
+  const ReferenceSample open = run(0.0, {});
+  // Half gain: about half of the way towards the measurement per SRBD step (two steps: 3/4).
+  const ReferenceSample half = run(0.5, {});
+  EXPECT_NEAR(half.base_pos_world.x() - open.base_pos_world.x(),
+              0.75 * (0.3 - open.base_pos_world.x()), 0.02);
+  // Yaw only: the position stays the open-loop one, the heading moves.
+  const ReferenceSample yaw_only = run(1.0, {false, false, true, false});
+  EXPECT_NEAR(yaw_only.base_pos_world.x(), open.base_pos_world.x(), 1e-3);
+  EXPECT_NEAR(yaw_only.base_pos_world.y(), open.base_pos_world.y(), 1e-3);
+  EXPECT_NEAR(std::atan2(yaw_only.base_rot_world(1, 0), yaw_only.base_rot_world(0, 0)), 0.2, 0.01);
 }
 
 }  // namespace
