@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <sstream>
 
 #include "core/archive/archive_file.h"
 #include "core/timing/rate_loop.h"
@@ -36,6 +37,7 @@ void ControllerNode::on_state(const lcm::ReceiveBuffer& rb) {
   }
   have_state_ = fresh_state_ = true;
   state_recv_ns_ = monotonic_ns();
+  if (first_state_ns_ < 0) first_state_ns_ = state_recv_ns_;
 }
 
 void ControllerNode::on_select(const policy_select_t& msg) {
@@ -148,6 +150,16 @@ int ControllerNode::run(const volatile std::sig_atomic_t& stop) {
       const int64_t t1 = monotonic_ns();
       state_age_ms_ = (t1 - last_state_ns) * 1e-6;
       record_timing(t0 - last_tick_ns, t1 - t0);
+      if (first_state_ns_ >= 0 && t0 - first_state_ns_ >= options_.timing_warmup_s * 1e9) {
+        if (times_.first_tick_ns < 0) {
+          times_.first_tick_ns = t0;
+        } else {  // the first recorded tick has no recorded predecessor
+          times_.period.add_ns(t0 - last_tick_ns);
+          times_.lateness.add_ns(loop.last_lateness_ns());
+        }
+        times_.compute.add_ns(t1 - t0);
+        times_.last_tick_ns = t0;
+      }
       last_tick_ns = t0;
       ++ticks_;
       if (options_.reference_every > 0 && ticks_ % options_.reference_every == 0 &&
@@ -173,11 +185,52 @@ int ControllerNode::run(const volatile std::sig_atomic_t& stop) {
       publish_status(wall_utime());
     }
     if (options_.mode == ControllerNodeOptions::Mode::kRealTime) {
-      overruns_ += loop.wait();
+      const int64_t skipped = loop.wait();
+      overruns_ += skipped;
+      if (times_.first_tick_ns >= 0) times_.overruns += skipped;
     }
   }
   publish_status(wall_utime());
   return 0;
+}
+
+double TickTimes::rate_hz() const {
+  if (ticks() < 2 || last_tick_ns <= first_tick_ns) return 0;
+  return (ticks() - 1) * 1e9 / static_cast<double>(last_tick_ns - first_tick_ns);
+}
+
+std::string TickTimes::report_text() const {
+  std::ostringstream o;
+  o.setf(std::ios::fixed);
+  o.precision(3);
+  o << "ticks " << ticks() << "\n"
+    << "span_s " << (ticks() > 1 ? (last_tick_ns - first_tick_ns) * 1e-9 : 0.0) << "\n"
+    << "rate_hz " << rate_hz() << "\n"
+    << "overruns " << overruns << "\n";
+  const auto hist = [&](const char* name, const TickHistogram& h) {
+    o << name << ".count " << h.count() << "\n"
+      << name << ".mean " << h.mean_us() << "\n"
+      << name << ".p50 " << h.percentile_us(0.50) << "\n"
+      << name << ".p99 " << h.percentile_us(0.99) << "\n"
+      << name << ".max " << h.max_us() << "\n"
+      << name << ".min " << h.min_us() << "\n";
+  };
+  hist("period_us", period);
+  hist("compute_us", compute);
+  hist("lateness_us", lateness);
+  return o.str();
+}
+
+std::string TickTimes::summary() const {
+  char line[320];
+  std::snprintf(line, sizeof line,
+                "%lld ticks at %.2f Hz, %lld overruns; period p50/p99/max %.0f/%.0f/%.0f us, "
+                "compute %.0f/%.0f/%.0f us, wake-up lateness %.0f/%.0f/%.0f us",
+                static_cast<long long>(ticks()), rate_hz(), static_cast<long long>(overruns),
+                period.percentile_us(0.5), period.percentile_us(0.99), period.max_us(),
+                compute.percentile_us(0.5), compute.percentile_us(0.99), compute.max_us(),
+                lateness.percentile_us(0.5), lateness.percentile_us(0.99), lateness.max_us());
+  return line;
 }
 
 void ControllerNode::publish_command() {

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "controller/controller.h"
+#include "core/timing/tick_histogram.h"
 #include "core/transport/lcm_bus.h"
 
 namespace evoloco {
@@ -25,12 +26,31 @@ struct ControllerNodeOptions {
   double status_rate_hz = 10;     // CONTROLLER_STATUS
   int reference_every = 10;       // SRBD_REFERENCE every N ticks (0: never)
   double duration_s = 0;          // s, then exit; 0: until a signal
+  double timing_warmup_s = 1.0;   // s after the first state before ticks enter TickTimes
+};
+
+// Per-tick timing over the whole run after the warm-up (histograms: no allocation per tick).
+struct TickTimes {
+  TickHistogram period{100'000};    // us, start of one tick to the start of the next
+  TickHistogram compute{100'000};   // us, tick start (newest state taken) to command published
+  TickHistogram lateness{100'000};  // us, wake-up after the absolute deadline (real-time mode)
+  int64_t overruns = 0;             // periods skipped while recording
+  int64_t first_tick_ns = -1;       // CLOCK_MONOTONIC of the first recorded tick
+  int64_t last_tick_ns = -1;
+  int64_t ticks() const { return compute.count(); }
+  // Recorded ticks per second of wall time between the first and the last (0 when < 2 ticks).
+  double rate_hz() const;
+  // "key value" lines (ticks, rate_hz, overruns, period_us.p50, ...) for a report file.
+  std::string report_text() const;
+  // One line for stderr: rate, overruns, period/compute/lateness p50 p99 max.
+  std::string summary() const;
 };
 
 class ControllerNode {
  public:
   ControllerNode(Controller& controller, LcmBus& bus, const ControllerNodeOptions& options);
   int run(const volatile std::sig_atomic_t& stop);
+  const TickTimes& tick_times() const { return times_; }
 
  private:
   void on_state(const lcm::ReceiveBuffer& rb);
@@ -60,6 +80,8 @@ class ControllerNode {
   size_t window_n_ = 0;
   int64_t overruns_ = 0;
   double state_age_ms_ = 0;
+  int64_t first_state_ns_ = -1;  // CLOCK_MONOTONIC of the first state
+  TickTimes times_;
 };
 
 }  // namespace evoloco

@@ -1,0 +1,110 @@
+#include "tools/timing/stack_probe.h"
+
+#include "core/timing/rate_loop.h"
+
+namespace evoloco {
+
+StackProbe::StackProbe(LcmBus& bus, size_t expected_commands) : bus_(bus) {
+  ring_seq_.fill(-1);
+  f_.latency_us.reserve(expected_commands);
+  f_.command_period_us.reserve(expected_commands);
+  subs_.push_back(
+      bus_.subscribe_raw("ROBOT_STATE", [this](const lcm::ReceiveBuffer& rb) { on_state(rb); }));
+  subs_.push_back(bus_.subscribe_raw("ROBOT_COMMAND",
+                                     [this](const lcm::ReceiveBuffer& rb) { on_command(rb); }));
+  subs_.push_back(bus_.subscribe_raw("CONTROLLER_STATUS",
+                                     [this](const lcm::ReceiveBuffer& rb) { on_status(rb); }));
+  // A probe that waits for a CPU must not lose messages in LCM's queue.
+  for (auto& s : subs_) s.set_queue_capacity(1000);
+}
+
+void StackProbe::spin(int timeout_ms) {
+  bus_.handle_timeout_ms(timeout_ms);
+  while (bus_.handle_timeout_ms(0) > 0) {
+  }
+}
+
+int64_t StackProbe::rejections() const {
+  return int64_t{state_.rejected_stale} + state_.rejected_out_of_order + state_.rejected_nonfinite +
+         state_.rejected_size + state_.rejected_gains;
+}
+
+void StackProbe::set_recording(bool on) {
+  if (on && !recording_) {
+    f_.first_ns = monotonic_ns();
+    rejections_at_start_ = rejections();
+    last_command_ns_ = -1;
+  }
+  if (!on && recording_) {
+    f_.last_ns = monotonic_ns();
+    f_.rejected_commands = rejections() - rejections_at_start_;
+  }
+  recording_ = on;
+}
+
+void StackProbe::on_state(const lcm::ReceiveBuffer& rb) {
+  const int64_t now = monotonic_ns();
+  if (state_.decode(rb.data, 0, rb.data_size) < 0) {
+    if (recording_) ++f_.undecodable;
+    return;
+  }
+  if (first_state_ns_ < 0) first_state_ns_ = now;
+  ++states_seen_;
+  const size_t slot = static_cast<size_t>(state_.seq) % kRing;
+  ring_seq_[slot] = state_.seq;
+  ring_ns_[slot] = now;
+  ring_answered_[slot] = false;
+  if (recording_) {
+    ++f_.states;
+    if (last_state_seq_ >= 0 && state_.seq > last_state_seq_ + 1) {
+      f_.states_missing += state_.seq - last_state_seq_ - 1;
+    }
+    if (state_.flags & robot_state_t::FLAG_WATCHDOG) ++f_.watchdog_states;
+    if (state_.flags & robot_state_t::FLAG_FALLEN) ++f_.fallen_states;
+  }
+  last_state_seq_ = state_.seq;
+}
+
+void StackProbe::on_command(const lcm::ReceiveBuffer& rb) {
+  const int64_t now = monotonic_ns();
+  if (command_.decode(rb.data, 0, rb.data_size) < 0) {
+    if (recording_) ++f_.undecodable;
+    return;
+  }
+  if (recording_) {
+    ++f_.commands;
+    if (last_command_seq_ >= 0 && command_.seq > last_command_seq_ + 1) {
+      f_.commands_missing += command_.seq - last_command_seq_ - 1;
+    }
+    if (last_command_ns_ >= 0) f_.command_period_us.push_back((now - last_command_ns_) * 1e-3);
+    last_command_ns_ = now;
+    const size_t slot = static_cast<size_t>(command_.state_seq) % kRing;
+    if (command_.state_seq >= 0 && ring_seq_[slot] == command_.state_seq) {
+      if (ring_ns_[slot] >= f_.first_ns) {  // not a state from before the window
+        f_.latency_us.push_back((now - ring_ns_[slot]) * 1e-3);
+        if (!ring_answered_[slot]) ++f_.states_answered;
+        ring_answered_[slot] = true;
+      }
+    } else {
+      ++f_.unmatched_commands;
+    }
+  }
+  last_command_seq_ = command_.seq;
+}
+
+void StackProbe::on_status(const lcm::ReceiveBuffer& rb) {
+  if (status_.decode(rb.data, 0, rb.data_size) < 0) {
+    if (recording_) ++f_.undecodable;
+    return;
+  }
+  mode_ = status_.mode;
+  if (recording_) {
+    ++f_.statuses;
+    if (status_.faults) {
+      f_.faults |= status_.faults;
+      f_.fault_text = status_.fault_text;
+    }
+  }
+}
+
+}  // namespace evoloco

@@ -1,0 +1,381 @@
+#include "tools/timing/timing_bench.h"
+
+#include <sched.h>
+
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <memory>
+#include <sstream>
+
+#include <evoloco/policy_select_t.hpp>
+
+#include "core/timing/rate_loop.h"
+#include "tools/timing/child_process.h"
+#include "tools/timing/cpu_load.h"
+
+namespace evoloco {
+
+namespace {
+
+std::map<std::string, std::string> read_report(const std::filesystem::path& file) {
+  std::map<std::string, std::string> kv;
+  std::ifstream in(file);
+  std::string line;
+  while (std::getline(in, line)) {
+    const size_t sp = line.find(' ');
+    if (sp == std::string::npos) continue;
+    kv[line.substr(0, sp)] = line.substr(sp + 1);
+  }
+  return kv;
+}
+
+std::string scheduling_of(pid_t pid) {
+  std::string text;
+  const int policy = sched_getscheduler(pid);
+  sched_param sp{};
+  sched_getparam(pid, &sp);
+  text = policy == SCHED_FIFO ? "SCHED_FIFO " + std::to_string(sp.sched_priority)
+         : policy == SCHED_RR ? "SCHED_RR " + std::to_string(sp.sched_priority)
+                              : std::string("SCHED_OTHER");
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  if (sched_getaffinity(pid, sizeof set, &set) == 0) {
+    const int n = CPU_COUNT(&set);
+    if (n == 1) {
+      for (int c = 0; c < CPU_SETSIZE; ++c)
+        if (CPU_ISSET(c, &set)) text += ", CPU " + std::to_string(c);
+    } else {
+      text += ", any of " + std::to_string(n) + " CPUs";
+    }
+  }
+  return text;
+}
+
+void send_select(LcmBus& bus, int8_t command, double heading_deg) {
+  policy_select_t m{};
+  m.command = command;
+  m.by_heading = true;
+  m.heading_rad = std::remainder(heading_deg * M_PI / 180.0, 2 * M_PI);
+  for (int i = 0; i < 3; ++i) {  // udpm may drop one
+    m.seq = i;
+    m.utime = wall_utime();
+    bus.publish("POLICY_SELECT", m);
+  }
+}
+
+std::string fmt(double v, int precision = 0) {
+  if (std::isnan(v)) return "-";
+  std::ostringstream o;
+  o.setf(std::ios::fixed);
+  o.precision(precision);
+  o << v;
+  return o.str();
+}
+
+std::string json_string(const std::string& s) {
+  std::string out = "\"";
+  for (const char c : s) {
+    if (c == '"' || c == '\\') out += '\\';
+    if (c == '\n') {
+      out += "\\n";
+      continue;
+    }
+    out += c;
+  }
+  return out + "\"";
+}
+
+std::string json_number(double v) {
+  if (!std::isfinite(v)) return "null";
+  if (v == std::floor(v) && std::abs(v) < 1e15) return fmt(v, 0);
+  return fmt(v, 3);
+}
+
+}  // namespace
+
+std::string read_loadavg() {
+  std::ifstream in("/proc/loadavg");
+  std::string a, b, c;
+  in >> a >> b >> c;
+  return a + " " + b + " " + c;
+}
+
+double PhaseResult::number(const std::string& key) const {
+  const auto it = controller.find(key);
+  if (it == controller.end()) return std::numeric_limits<double>::quiet_NaN();
+  try {
+    return std::stod(it->second);
+  } catch (const std::exception&) {
+    return std::numeric_limits<double>::quiet_NaN();
+  }
+}
+
+PhaseResult run_phase(const BenchOptions& o, const std::string& name, int load_workers) {
+  using namespace std::chrono_literals;
+  PhaseResult r;
+  r.name = name;
+  r.load_workers = load_workers;
+  r.loadavg_start = read_loadavg();
+  std::filesystem::create_directories(o.work_dir);
+  std::string tag = name;
+  for (char& c : tag)
+    if (c == ' ') c = '-';
+  const auto sim_log = o.work_dir / (tag + "-simulator.log");
+  const auto ctrl_log = o.work_dir / (tag + "-controller.log");
+  const auto report = o.work_dir / (tag + "-controller-timing.txt");
+  std::filesystem::remove(report);
+  const std::string logs = " (logs: " + sim_log.string() + ", " + ctrl_log.string() + ")";
+
+  LcmBus bus({o.url, o.channel_suffix});
+  StackProbe probe(bus, static_cast<size_t>(o.duration_s * 1000 * 1.2 + 1000));
+  const auto load = std::make_unique<CpuLoad>(load_workers);
+
+  const std::string prio = std::to_string(o.fifo_priority);
+  std::vector<std::string> sim_args{(o.bin_dir / "evoloco-simulator").string(),
+                                    "--config",
+                                    (o.source_dir / "config/simulator.ini").string(),
+                                    "--lcm.url",
+                                    o.url,
+                                    "--lcm.channel_suffix",
+                                    o.channel_suffix,
+                                    "--sim.mode",
+                                    "real-time",
+                                    "--sim.report_period",
+                                    "0",
+                                    "--realtime.fifo_priority",
+                                    prio};
+  std::vector<std::string> ctrl_args{(o.bin_dir / "evoloco-controller").string(),
+                                     "--config",
+                                     (o.source_dir / "config/controller.ini").string(),
+                                     "--lcm.url",
+                                     o.url,
+                                     "--lcm.channel_suffix",
+                                     o.channel_suffix,
+                                     "--control.mode",
+                                     "real-time",
+                                     "--control.auto_stand",
+                                     "true",
+                                     "--timing.warmup",
+                                     fmt(o.warmup_s, 3),
+                                     "--timing.report",
+                                     report.string(),
+                                     "--realtime.fifo_priority",
+                                     prio,
+                                     "--realtime.lock_memory",
+                                     o.lock_memory ? "true" : "false",
+                                     "--realtime.cpu",
+                                     std::to_string(o.controller_cpu)};
+  if (!o.archive.empty()) {
+    ctrl_args.push_back("--archive");
+    ctrl_args.push_back(o.archive);
+  }
+  ChildProcess sim(sim_args, sim_log);
+  if (o.simulator_cpu >= 0) {
+    cpu_set_t set;
+    CPU_ZERO(&set);
+    CPU_SET(o.simulator_cpu, &set);
+    sched_setaffinity(sim.pid(), sizeof set, &set);  // checked below through scheduling_of
+  }
+  ChildProcess ctrl(ctrl_args, ctrl_log);
+
+  const auto fail = [&](const std::string& why) {
+    r.error = why + logs;
+    r.controller_exit = ctrl.stop();
+    r.simulator_exit = sim.stop();
+    r.loadavg_end = read_loadavg();
+    return r;
+  };
+  // Start-up: a state, then the warm-up (stand-up included).
+  const int64_t t_start = monotonic_ns();
+  while (!probe.have_state()) {
+    probe.spin(5);
+    if (monotonic_ns() - t_start > 20'000'000'000) return fail("no ROBOT_STATE within 20 s");
+    if (ctrl.poll() || sim.poll()) return fail("a process exited during start-up");
+  }
+  r.simulator_scheduling = scheduling_of(sim.pid());
+  const int64_t measure_from = probe.first_state_ns() + static_cast<int64_t>(o.warmup_s * 1e9);
+  const int64_t measure_to = measure_from + static_cast<int64_t>(o.duration_s * 1e9);
+  bool walking = false;
+  size_t heading = 0;
+  int64_t next_heading_ns = 0;
+  double last_x = 0, last_y = 0;
+  int64_t last_pos_ns = 0;
+  while (monotonic_ns() < measure_to) {
+    probe.spin(2);
+    const int64_t now = monotonic_ns();
+    if (ctrl.poll() || sim.poll()) return fail("a process exited during the run");
+    if (!probe.recording() && now >= measure_from) {
+      if (probe.mode() < 0) return fail("no CONTROLLER_STATUS by the end of the warm-up");
+      probe.set_recording(true);
+      last_x = probe.state().base_pos_world[0];
+      last_y = probe.state().base_pos_world[1];
+      last_pos_ns = now;
+    }
+    if (!o.archive.empty() && !o.headings_deg.empty()) {
+      if (!walking && probe.mode() == controller_status_t::MODE_STAND) {
+        walking = true;
+        next_heading_ns = now;
+      }
+      if (walking && now >= next_heading_ns) {
+        send_select(bus, policy_select_t::COMMAND_WALK, o.headings_deg[heading]);
+        heading = (heading + 1) % o.headings_deg.size();
+        next_heading_ns = now + static_cast<int64_t>(o.heading_s * 1e9);
+      }
+    }
+    if (probe.recording() && now - last_pos_ns > 50'000'000) {
+      const double x = probe.state().base_pos_world[0], y = probe.state().base_pos_world[1];
+      r.walked_m += std::hypot(x - last_x, y - last_y);
+      last_x = x;
+      last_y = y;
+      last_pos_ns = now;
+    }
+  }
+  probe.set_recording(false);
+  r.controller_exit = ctrl.stop();
+  r.simulator_exit = sim.stop();
+  r.loadavg_end = read_loadavg();
+  r.probe = probe.figures();
+  r.latency_us = summarize(r.probe.latency_us);
+  r.command_period_us = summarize(r.probe.command_period_us);
+  r.controller = read_report(report);
+  if (r.controller.empty())
+    r.error = "evoloco-controller wrote no timing report " + report.string();
+  if (r.controller_exit != 0 || r.simulator_exit != 0) {
+    r.error = "exit status controller " + std::to_string(r.controller_exit) + ", simulator " +
+              std::to_string(r.simulator_exit) + logs;
+  }
+  return r;
+}
+
+std::string results_table(const std::vector<PhaseResult>& phases) {
+  std::vector<std::pair<std::string, std::vector<std::string>>> rows;
+  const auto row = [&](const std::string& label, auto&& cell) {
+    std::vector<std::string> cells;
+    for (const auto& p : phases) cells.push_back(cell(p));
+    rows.emplace_back(label, cells);
+  };
+  const auto triple = [](const PhaseResult& p, const std::string& key) {
+    return fmt(p.number(key + ".p50")) + " / " + fmt(p.number(key + ".p99")) + " / " +
+           fmt(p.number(key + ".max"));
+  };
+  const auto stats = [](const SampleStats& s) {
+    return s.count ? fmt(s.p50) + " / " + fmt(s.p99) + " / " + fmt(s.max) : std::string("-");
+  };
+  row("load average (1/5/15 min) at start", [](const PhaseResult& p) { return p.loadavg_start; });
+  row("controller scheduling", [](const PhaseResult& p) {
+    const auto get = [&](const char* k) {
+      const auto it = p.controller.find(k);
+      return it == p.controller.end() ? std::string("?") : it->second;
+    };
+    return get("realtime.fifo") + ", " + get("realtime.memory") + ", " + get("realtime.affinity");
+  });
+  row("simulator scheduling", [](const PhaseResult& p) { return p.simulator_scheduling; });
+  row("ticks measured", [](const PhaseResult& p) { return fmt(p.number("ticks")); });
+  row("mean rate (Hz)", [](const PhaseResult& p) { return fmt(p.number("rate_hz"), 2); });
+  row("overruns (periods skipped)", [](const PhaseResult& p) { return fmt(p.number("overruns")); });
+  row("period p50 / p99 / max (us)", [&](const PhaseResult& p) { return triple(p, "period_us"); });
+  row("wake-up lateness p50 / p99 / max (us)",
+      [&](const PhaseResult& p) { return triple(p, "lateness_us"); });
+  row("compute per tick p50 / p99 / max (us)",
+      [&](const PhaseResult& p) { return triple(p, "compute_us"); });
+  row("state-to-command latency over LCM p50 / p99 / max (us)",
+      [&](const PhaseResult& p) { return stats(p.latency_us); });
+  row("command inter-arrival at the bus p50 / p99 / max (us)",
+      [&](const PhaseResult& p) { return stats(p.command_period_us); });
+  row("states / commands received", [](const PhaseResult& p) {
+    return std::to_string(p.probe.states) + " / " + std::to_string(p.probe.commands);
+  });
+  row("states answered by a command", [](const PhaseResult& p) {
+    return p.probe.states ? fmt(100.0 * p.probe.states_answered / p.probe.states, 1) + " %"
+                          : std::string("-");
+  });
+  row("lost states / commands / undecodable", [](const PhaseResult& p) {
+    return std::to_string(p.probe.states_missing) + " / " +
+           std::to_string(p.probe.commands_missing) + " / " + std::to_string(p.probe.undecodable);
+  });
+  row("robot: rejected commands / watchdog states", [](const PhaseResult& p) {
+    return std::to_string(p.probe.rejected_commands) + " / " +
+           std::to_string(p.probe.watchdog_states);
+  });
+  row("controller faults", [](const PhaseResult& p) {
+    return p.probe.faults ? std::to_string(p.probe.faults) + " (" + p.probe.fault_text + ")"
+                          : std::string("none");
+  });
+  row("base path walked in the window (m)",
+      [](const PhaseResult& p) { return fmt(p.walked_m, 2); });
+  std::ostringstream o;
+  o << "| figure |";
+  for (const auto& p : phases) o << " " << p.name << " |";
+  o << "\n|---|";
+  for (size_t i = 0; i < phases.size(); ++i) o << "---|";
+  o << "\n";
+  for (const auto& [label, cells] : rows) {
+    o << "| " << label << " |";
+    for (const auto& c : cells) o << " " << c << " |";
+    o << "\n";
+  }
+  return o.str();
+}
+
+std::string results_json(const std::vector<PhaseResult>& phases, const std::string& command,
+                         const BenchOptions& options) {
+  std::ostringstream o;
+  const auto stats = [&](const SampleStats& s) {
+    std::ostringstream t;
+    t << "{\"count\": " << s.count << ", \"mean\": " << json_number(s.mean)
+      << ", \"p50\": " << json_number(s.p50) << ", \"p99\": " << json_number(s.p99)
+      << ", \"max\": " << json_number(s.max) << "}";
+    return t.str();
+  };
+  o << "{\n  \"command\": " << json_string(command)
+    << ",\n  \"duration_s\": " << json_number(options.duration_s)
+    << ",\n  \"warmup_s\": " << json_number(options.warmup_s)
+    << ",\n  \"archive\": " << json_string(options.archive) << ",\n  \"phases\": [";
+  for (size_t i = 0; i < phases.size(); ++i) {
+    const PhaseResult& p = phases[i];
+    o << (i ? "," : "") << "\n    {\n      \"name\": " << json_string(p.name)
+      << ",\n      \"load_workers\": " << p.load_workers
+      << ",\n      \"ok\": " << (p.ok() ? "true" : "false")
+      << ",\n      \"error\": " << json_string(p.error)
+      << ",\n      \"loadavg_start\": " << json_string(p.loadavg_start)
+      << ",\n      \"loadavg_end\": " << json_string(p.loadavg_end)
+      << ",\n      \"simulator_scheduling\": " << json_string(p.simulator_scheduling)
+      << ",\n      \"controller\": {";
+    bool first = true;
+    for (const auto& [k, v] : p.controller) {
+      o << (first ? "" : ",") << "\n        " << json_string(k) << ": ";
+      const double d = p.number(k);
+      if (k.rfind("realtime.", 0) == 0 && k.find("_applied") == std::string::npos)
+        o << json_string(v);
+      else if (k.find("_applied") != std::string::npos)
+        o << (v == "1" ? "true" : "false");
+      else if (std::isfinite(d))
+        o << json_number(d);
+      else
+        o << json_string(v);
+      first = false;
+    }
+    const ProbeFigures& f = p.probe;
+    o << "\n      },\n      \"bus\": {\n        \"window_s\": " << json_number(f.window_s())
+      << ",\n        \"latency_us\": " << stats(p.latency_us)
+      << ",\n        \"command_period_us\": " << stats(p.command_period_us)
+      << ",\n        \"states\": " << f.states << ", \"commands\": " << f.commands
+      << ", \"statuses\": " << f.statuses << ",\n        \"states_missing\": " << f.states_missing
+      << ", \"commands_missing\": " << f.commands_missing << ", \"undecodable\": " << f.undecodable
+      << ",\n        \"states_answered\": " << f.states_answered
+      << ", \"unmatched_commands\": " << f.unmatched_commands
+      << ",\n        \"rejected_commands\": " << f.rejected_commands
+      << ", \"watchdog_states\": " << f.watchdog_states
+      << ", \"fallen_states\": " << f.fallen_states
+      << ",\n        \"controller_faults\": " << f.faults
+      << ", \"fault_text\": " << json_string(f.fault_text)
+      << "\n      },\n      \"walked_m\": " << json_number(p.walked_m)
+      << ",\n      \"controller_exit\": " << p.controller_exit
+      << ", \"simulator_exit\": " << p.simulator_exit << "\n    }";
+  }
+  o << "\n  ]\n}\n";
+  return o.str();
+}
+
+}  // namespace evoloco
