@@ -41,7 +41,11 @@ std::vector<std::string> evolver_args(const std::filesystem::path& out, int64_t 
           "36",
           "--out",
           out.string(),
-          "--quiet"};
+          "--quiet",
+          // The reference evaluator: its archive replays bit for bit in run_episode (the
+          // batched default agrees within float tolerance: tests/unit/evolver).
+          "--evaluator",
+          "scalar"};
 }
 
 std::string read_file(const std::filesystem::path& p) {
