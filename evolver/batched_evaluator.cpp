@@ -73,9 +73,12 @@ struct BatchedKernel {
   int num_cells = 0;
   Lanes init;  // every lane at model.initial_state(), derived, zero sums
 
+  // kFeet, kHidden: the shape as compile-time constants (0: read n and shape at run time).
+  template <int kFeet = 0>
   void derive(Lanes& s) const;
   // One policy step of every lane, then the accounting; returns the lanes whose episode ended
   // (bits) and sets their `invalid` / `terminated` masks.
+  template <int kFeet = 0, int kHidden = 0>
   uint32_t step(Lanes& s, const Slot* w, VI& invalid, VI& terminated) const;
 };
 
@@ -91,7 +94,9 @@ void set_lane(VF& v, int l, float x) {
 
 }  // namespace
 
+template <int kFeet>
 void BatchedKernel::derive(Lanes& s) const {
+  const int n = kFeet ? kFeet : this->n;
   const VF* R = s.R;
   s.ea = simd::vatan2(-R[5], R[8]);
   s.eb = simd::vasin(vmax(vmin(R[2], splat(1.0f)), splat(-1.0f)));
@@ -111,9 +116,13 @@ void BatchedKernel::derive(Lanes& s) const {
   }
 }
 
+template <int kFeet, int kHidden>
 uint32_t BatchedKernel::step(Lanes& s, const Slot* w, VI& invalid, VI& terminated) const {
+  const int n = kFeet ? kFeet : this->n;
   // --- 1. network input from s_t (PolicyRunner::inputs) and the network (policy_forward).
-  const int NI = shape.num_inputs, NH = shape.num_hidden, NO = shape.num_outputs;
+  const int NI = kFeet ? 10 + 4 * kFeet : shape.num_inputs;
+  const int NH = kHidden ? kHidden : shape.num_hidden;
+  const int NO = kFeet ? 3 * kFeet : shape.num_outputs;
   VF in[kMaxPolicyInputs + 1];
   in[0] = s.pz - z_start;
   in[1] = s.vx, in[2] = s.vy, in[3] = s.vz;
@@ -315,7 +324,7 @@ uint32_t BatchedKernel::step(Lanes& s, const Slot* w, VI& invalid, VI& terminate
   }
 
   // --- 4. episode rules and sums on s_{t+1} (run_episode).
-  derive(s);
+  derive<kFeet>(s);
   {
     VF z = VF{};  // 0 where finite, NaN otherwise
     const VF* fields[] = {&s.px, &s.py, &s.pz, &s.vx, &s.vy, &s.vz, &s.wx, &s.wy, &s.wz};
@@ -521,8 +530,11 @@ void BatchedEvaluator::evaluate(std::span<const float> genomes, std::span<Evalua
     };
     for (int l = 0; l < kLanes; ++l) load(l);
     VI invalid, terminated;
+    // ANYmal's shape (4 feet, 5 hidden) unrolled; any other shape through the general loop.
+    const bool anymal = k.n == 4 && k.shape.num_hidden == 5;
     while (active > 0) {
-      uint32_t done = k.step(*lanes, w.data(), invalid, terminated);
+      uint32_t done = anymal ? k.step<4, 5>(*lanes, w.data(), invalid, terminated)
+                             : k.step(*lanes, w.data(), invalid, terminated);
       while (done) {
         const int l = __builtin_ctz(done);
         done &= done - 1;
