@@ -179,6 +179,7 @@ TEST(BatchedEvaluator, AgreesWithScalarForEveryOption) {
          s.model.normal_force_min = 20;
          s.model.mu = 0.6;
        }},
+      {"7 hidden neurons (general kernel)", [](SrbdSetup& s) { s.num_hidden = 7; }},
       {"jump gait, start low", [](SrbdSetup& s) {
          s.gait = Gait::make("jump", 60, 20, {40, 40, 40, 40});
          s.model.start_height_offset_m = -0.05;
