@@ -4,6 +4,8 @@
 // (uniform in map_elites.init_range; they fall early, so episodes/s overstates the work).
 // Prints a table and writes the figures to --json FILE (key steps_per_s: batched, 2 threads,
 // whole-episode policies).
+#include <sys/resource.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -26,9 +28,17 @@ struct Row {
   std::string evaluator, set;
   int threads = 0;
   int64_t episodes = 0, steps = 0;
-  double seconds = 0;
+  double seconds = 0;      // wall, best run
+  double cpu_seconds = 0;  // CPU time of all threads in that run
   double steps_per_s() const { return steps / seconds; }
+  double steps_per_cpu_s() const { return steps / cpu_seconds; }
 };
+
+double cpu_time_s() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return u.ru_utime.tv_sec + u.ru_stime.tv_sec + 1e-6 * (u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
 
 // Best of `repeat` timed evaluations of the whole set.
 Row measure(const std::string& kind, const std::string& set, int threads, const SrbdWorld& world,
@@ -38,10 +48,14 @@ Row measure(const std::string& kind, const std::string& set, int threads, const 
   std::vector<Evaluation> out(n);
   Row r{kind, set, threads, static_cast<int64_t>(n), 0, 1e30};
   for (int k = 0; k < repeat; ++k) {
+    const double c0 = cpu_time_s();
     const auto t0 = std::chrono::steady_clock::now();
     ev->evaluate(genomes, out);
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    r.seconds = std::min(r.seconds, s);
+    if (s < r.seconds) {
+      r.seconds = s;
+      r.cpu_seconds = cpu_time_s() - c0;
+    }
   }
   for (const auto& e : out) r.steps += e.steps;
   return r;
@@ -162,13 +176,13 @@ int main(int argc, char** argv) {
     const std::string load_after = load_text();
     const double T = setup.rules.steps;
     std::printf("load average before %s, after %s\n", load_before.c_str(), load_after.c_str());
-    std::printf("%-8s %-7s %7s %9s %11s %8s %12s %14s %12s\n", "eval", "set", "threads", "episodes",
-                "steps", "s", "steps/s", "full-ep eq/s", "episodes/s");
+    std::printf("%-8s %-7s %7s %9s %11s %8s %12s %14s %12s %13s\n", "eval", "set", "threads",
+                "episodes", "steps", "s", "steps/s", "full-ep eq/s", "episodes/s", "steps/CPU-s");
     for (const Row& r : rows) {
-      std::printf("%-8s %-7s %7d %9lld %11lld %8.3f %11.2fM %14.0f %12.0f\n", r.evaluator.c_str(),
-                  r.set.c_str(), r.threads, static_cast<long long>(r.episodes),
+      std::printf("%-8s %-7s %7d %9lld %11lld %8.3f %11.2fM %14.0f %12.0f %12.2fM\n",
+                  r.evaluator.c_str(), r.set.c_str(), r.threads, static_cast<long long>(r.episodes),
                   static_cast<long long>(r.steps), r.seconds, r.steps_per_s() / 1e6,
-                  r.steps_per_s() / T, r.episodes / r.seconds);
+                  r.steps_per_s() / T, r.episodes / r.seconds, r.steps_per_cpu_s() / 1e6);
     }
     auto find = [&](const std::string& e, const std::string& set, int threads) {
       for (const Row& r : rows) {
@@ -200,7 +214,9 @@ int main(int argc, char** argv) {
           << ", \"steps\": " << r.steps << ", \"seconds\": " << r.seconds
           << ", \"steps_per_s\": " << r.steps_per_s()
           << ", \"full_episodes_per_s\": " << r.steps_per_s() / T
-          << ", \"episodes_per_s\": " << r.episodes / r.seconds << "}";
+          << ", \"episodes_per_s\": " << r.episodes / r.seconds
+          << ", \"cpu_seconds\": " << r.cpu_seconds
+          << ", \"steps_per_cpu_s\": " << r.steps_per_cpu_s() << "}";
       }
       o << "\n  ]\n}\n";
       if (!o) throw std::runtime_error("bench: writing '" + json + "' failed");
