@@ -17,7 +17,8 @@ Impedance::Impedance(const RobotModel& robot, ImpedanceGains gains) : gains_(std
   for (const LegInfo& info : robot.legs()) {
     Leg leg;
     const unsigned nj = info.chain.getNrOfJoints();
-    leg.dyn = std::make_unique<KDL::ChainDynParam>(info.chain, KDL::Vector(0, 0, -9.81));
+    leg.chain = std::make_unique<KDL::Chain>(info.chain);
+    leg.dyn = std::make_unique<KDL::ChainDynParam>(*leg.chain, KDL::Vector(0, 0, -9.81));
     leg.q = KDL::JntArray(nj);
     leg.qdd = KDL::JntArray(nj);
     leg.gravity = KDL::JntArray(nj);

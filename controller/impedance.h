@@ -41,6 +41,7 @@ class Impedance {
 
  private:
   struct Leg {
+    std::unique_ptr<KDL::Chain> chain;  // private copy: KDL::Joint caches poses (see wbik.h)
     std::unique_ptr<KDL::ChainDynParam> dyn;
     KDL::JntArray q, qdd, gravity;
     KDL::JntSpaceInertiaMatrix M;

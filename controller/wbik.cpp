@@ -35,8 +35,9 @@ Wbik::Wbik(const RobotModel& robot, const WbikOptions& options)
   }
   for (const LegInfo& info : robot.legs()) {
     Leg leg;
-    leg.fk = std::make_unique<KDL::ChainFkSolverPos_recursive>(info.chain);
-    leg.jac = std::make_unique<KDL::ChainJntToJacSolver>(info.chain);
+    leg.chain = std::make_unique<KDL::Chain>(info.chain);
+    leg.fk = std::make_unique<KDL::ChainFkSolverPos_recursive>(*leg.chain);
+    leg.jac = std::make_unique<KDL::ChainJntToJacSolver>(*leg.chain);
     leg.q = KDL::JntArray(info.chain.getNrOfJoints());
     leg.jacobian = KDL::Jacobian(info.chain.getNrOfJoints());
     leg.joints = info.joints;
@@ -69,6 +70,23 @@ Wbik::Wbik(const RobotModel& robot, const WbikOptions& options)
 void Wbik::load_leg(int leg, const Eigen::VectorXd& q) {
   Leg& l = legs_[leg];
   for (size_t k = 0; k < l.joints.size(); ++k) l.q(k) = q[l.joints[k]];
+}
+
+void Wbik::add_contact_torques(const Eigen::Matrix3d& base_rot_world, const Eigen::VectorXd& q,
+                               const std::array<Eigen::Vector3d, kMaxWbikLegs>& force_world,
+                               const std::array<bool, kMaxWbikLegs>& in_contact,
+                               Eigen::VectorXd& tau) {
+  for (int i = 0; i < num_legs_; ++i) {
+    if (!in_contact[i]) continue;
+    Leg& l = legs_[i];
+    load_leg(i, q);
+    l.jac->JntToJac(l.q, l.jacobian);
+    const Eigen::Vector3d f_trunk = base_rot_world.transpose() * force_world[i];
+    for (size_t k = 0; k < l.joints.size(); ++k) {
+      const Eigen::Vector3d col(l.jacobian(0, k), l.jacobian(1, k), l.jacobian(2, k));
+      tau[l.joints[k]] -= col.dot(f_trunk);
+    }
+  }
 }
 
 void Wbik::foot_positions_world(const BasePose& base, const Eigen::VectorXd& q,

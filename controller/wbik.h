@@ -69,6 +69,13 @@ class Wbik {
                       const std::array<Eigen::Vector3d, kMaxWbikLegs>& foot_vel_world,
                       Eigen::VectorXd& qd);
 
+  // Joint torques (N m) with which the legs exert the given ground reaction forces (N, world,
+  // acting on the robot) at the feet: tau_leg = -J_leg(q)^T R^T f for the feet with
+  // in_contact set, zero for the others. Adds to tau (num_joints values).
+  void add_contact_torques(const Eigen::Matrix3d& base_rot_world, const Eigen::VectorXd& q,
+                           const std::array<Eigen::Vector3d, kMaxWbikLegs>& force_world,
+                           const std::array<bool, kMaxWbikLegs>& in_contact, Eigen::VectorXd& tau);
+
   // Foot centres in world for a base pose and joint positions.
   void foot_positions_world(const BasePose& base, const Eigen::VectorXd& q,
                             std::array<Eigen::Vector3d, kMaxWbikLegs>& out);
@@ -82,6 +89,9 @@ class Wbik {
 
  private:
   struct Leg {
+    // A private copy: KDL solvers keep a reference to their chain, and KDL::Joint caches its
+    // last pose in mutable members, so solvers on several threads must not share a chain.
+    std::unique_ptr<KDL::Chain> chain;
     std::unique_ptr<KDL::ChainFkSolverPos_recursive> fk;
     std::unique_ptr<KDL::ChainJntToJacSolver> jac;
     KDL::JntArray q;

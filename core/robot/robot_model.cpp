@@ -272,7 +272,10 @@ template <class Visit>
 static void walk_chain(const LegInfo& leg, const Eigen::VectorXd& q, Visit&& visit) {
   KDL::Frame pose = KDL::Frame::Identity();
   int moving = 0;
-  for (const KDL::Segment& seg : leg.chain.segments) {
+  for (const KDL::Segment& shared : leg.chain.segments) {
+    // KDL::Joint caches its last pose in mutable members: a copy keeps this const method safe
+    // to call from several threads on one RobotModel.
+    const KDL::Segment seg = shared;
     const double qj = seg.getJoint().getType() == KDL::Joint::None ? 0.0 : q[leg.joints[moving++]];
     pose = pose * seg.pose(qj);
     visit(seg, pose);

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <random>
+#include <thread>
+#include <vector>
 
 #include "tests/support/subprocess.h"
 
@@ -156,6 +158,72 @@ TEST(Wbik, UnreachableTargetDegradesGracefully) {
   ik.foot_positions_world(base, q, feet);
   EXPECT_LT((feet[1] - t.foot_pos_world[1]).norm(), 0.02);
   EXPECT_LT((feet[3] - t.foot_pos_world[3]).norm(), 0.02);
+}
+
+// Virtual work: the torques that exert f at the foot satisfy tau . dq = -f . d(foot)/dq dq.
+TEST(Wbik, ContactTorquesAreMinusTheJacobianTransposeOfTheForce) {
+  Wbik ik(robot(), {});
+  BasePose base = nominal_base();
+  base.rot_world = rotation_exp({0.1, -0.2, 0.7});
+  const Eigen::VectorXd q = robot().nominal_q();
+  std::array<Eigen::Vector3d, kMaxWbikLegs> force{};
+  std::array<bool, kMaxWbikLegs> contact{};
+  for (int i = 0; i < ik.num_legs(); ++i) {
+    force[i] = Eigen::Vector3d(10.0 * i - 15, 5, 80 + i);
+    contact[i] = i != 2;  // leg 2 in swing: no torque
+  }
+  Eigen::VectorXd tau = Eigen::VectorXd::Zero(12);
+  ik.add_contact_torques(base.rot_world, q, force, contact, tau);
+  std::array<Eigen::Vector3d, kMaxWbikLegs> p0, p1;
+  ik.foot_positions_world(base, q, p0);
+  const double h = 1e-6;
+  for (int j = 0; j < 12; ++j) {
+    Eigen::VectorXd qh = q;
+    qh[j] += h;
+    ik.foot_positions_world(base, qh, p1);
+    double expected = 0;
+    for (int i = 0; i < ik.num_legs(); ++i) {
+      if (contact[i]) expected -= force[i].dot((p1[i] - p0[i]) / h);
+    }
+    EXPECT_NEAR(tau[j], expected, 1e-4) << "joint " << j;
+  }
+  for (int j = 6; j < 9; ++j) EXPECT_EQ(tau[j], 0.0) << "swing leg joint " << j;
+}
+
+// KDL::Joint caches its last pose in mutable members: two solvers must not share a chain.
+// Instances on two threads, each with its own joint positions, give the one-thread results.
+TEST(Wbik, InstancesOnSeveralThreadsGiveTheResultsOfOneThread) {
+  constexpr int kSamples = 20000;
+  std::vector<Eigen::VectorXd> qs[2];
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(-0.5, 0.5);
+  for (auto& v : qs) {
+    for (int k = 0; k < kSamples; ++k) {
+      Eigen::VectorXd q = robot().nominal_q();
+      for (int j = 0; j < 12; ++j) q[j] += u(rng);
+      v.push_back(q);
+    }
+  }
+  const auto run = [&](int which, std::vector<Eigen::Vector3d>& out) {
+    Wbik ik(robot(), {});
+    const BasePose base = nominal_base();
+    std::array<Eigen::Vector3d, kMaxWbikLegs> feet;
+    for (const auto& q : qs[which]) {
+      ik.foot_positions_world(base, q, feet);
+      out.push_back(feet[0]);
+    }
+  };
+  std::vector<Eigen::Vector3d> alone[2], together[2];
+  run(0, alone[0]);
+  run(1, alone[1]);
+  std::thread other([&] { run(1, together[1]); });
+  run(0, together[0]);
+  other.join();
+  for (int w = 0; w < 2; ++w) {
+    int differing = 0;
+    for (int k = 0; k < kSamples; ++k) differing += alone[w][k] != together[w][k] ? 1 : 0;
+    EXPECT_EQ(differing, 0) << "instance " << w;
+  }
 }
 
 }  // namespace
