@@ -6,6 +6,7 @@
 #include "tools/timing/timing_bench.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <fstream>
@@ -100,6 +101,19 @@ TEST(TimingBench, ProgramNamesABadOption) {
       dir.path() / "bench.log");
   EXPECT_EQ(bench.wait_for(std::chrono::seconds(10)).value_or(-1), 2);
   EXPECT_NE(testing::read_text(dir.path() / "bench.log").find("controller-cpu"), std::string::npos);
+}
+
+TEST(TimingBench, ProgramWithoutMulticastSaysHowToRunIt) {
+  if (geteuid() != 0) GTEST_SKIP() << "unshare -n needs root";
+  testing::ScratchDir dir("timing-bench-nonet");
+  // A fresh network namespace without even loopback up: no multicast route.
+  testing::Subprocess bench(
+      {"/usr/bin/unshare", "-n", testing::bin_path("evoloco-timing-bench").string()},
+      dir.path() / "bench.log");
+  EXPECT_EQ(bench.wait_for(std::chrono::seconds(10)).value_or(-1), 3);
+  const std::string out = testing::read_text(dir.path() / "bench.log");
+  EXPECT_NE(out.find("no multicast route"), std::string::npos) << out;
+  EXPECT_NE(out.find("scripts/netns-run"), std::string::npos) << out;
 }
 
 }  // namespace

@@ -42,7 +42,8 @@ int main(int argc, char** argv) {
         "fifo-priority", po::value<int>()->default_value(80),
         "SCHED_FIFO priority of controller and simulator (the bench runs 20 below); 0: none")(
         "lock-memory", po::value<bool>()->default_value(true), "mlockall in the controller")(
-        "controller-cpu", po::value<int>()->default_value(1), "CPU of the controller; -1: any")(
+        "controller-cpu", po::value<int>()->default_value(1),
+        "CPU of the controller; -1: any (so on a one-CPU machine)")(
         "simulator-cpu", po::value<int>()->default_value(0), "CPU of the simulator; -1: any");
     if (!cfg.parse(argc, argv)) return 0;
 
@@ -66,7 +67,11 @@ int main(int argc, char** argv) {
     o.fifo_priority = cfg.get_in_range<int>("fifo-priority", 0, 99);
     o.lock_memory = cfg.get<bool>("lock-memory");
     const long cpus = sysconf(_SC_NPROCESSORS_ONLN);
-    o.controller_cpu = cfg.get_in_range<int>("controller-cpu", -1, static_cast<int>(cpus) - 1);
+    // One CPU: the default CPU 1 does not exist; the controller then runs on any.
+    o.controller_cpu =
+        cpus < 2 && cfg.origin("controller-cpu") == "default"
+            ? -1
+            : cfg.get_in_range<int>("controller-cpu", -1, static_cast<int>(cpus) - 1);
     o.simulator_cpu = cfg.get_in_range<int>("simulator-cpu", -1, static_cast<int>(cpus) - 1);
     const evoloco::BusOptions bus = evoloco::bus_options(cfg);
     o.url = bus.url.empty() ? (std::getenv("LCM_DEFAULT_URL") ? std::getenv("LCM_DEFAULT_URL")
