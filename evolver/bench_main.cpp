@@ -98,7 +98,9 @@ int main(int argc, char** argv) {
         "budget-s", po::value<double>()->default_value(0), "(evolver key, ignored)")(
         "threads", po::value<int>()->default_value(2), "(evolver key, ignored: 1 and 2 run)")(
         "out", po::value<std::string>()->default_value(""), "(evolver key, ignored)")(
-        "map_elites.cells", po::value<int>()->default_value(180), "heading cells")(
+        "evaluator", po::value<std::string>()->default_value(""),
+        "(evolver key, ignored: both run)")("map_elites.cells",
+                                            po::value<int>()->default_value(180), "heading cells")(
         "map_elites.batch", po::value<int>()->default_value(256), "genomes per generation")(
         "map_elites.sigma_iso", po::value<double>()->default_value(0.01), "Iso+LineDD")(
         "map_elites.sigma_line", po::value<double>()->default_value(0.2), "Iso+LineDD")(
