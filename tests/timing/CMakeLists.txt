@@ -5,6 +5,7 @@ evoloco_add_test(tick_histogram_test SOURCES tick_histogram_test.cpp LIBS core L
 evoloco_add_test(realtime_test SOURCES realtime_test.cpp LIBS core LABEL unit)
 evoloco_add_test(sample_stats_test SOURCES sample_stats_test.cpp LIBS timing LABEL unit)
 evoloco_add_test(cpu_load_test SOURCES cpu_load_test.cpp LIBS timing LABEL unit)
+evoloco_add_test(stack_probe_test SOURCES stack_probe_test.cpp LIBS timing LABEL unit)
 
 evoloco_add_test(timing_bench_test SOURCES timing_bench_test.cpp LIBS timing LABEL timing NETNS
                  TIMEOUT 180)
