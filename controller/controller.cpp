@@ -69,7 +69,7 @@ Controller::Controller(const RobotModel& robot, const ControllerParams& params)
   status_.mode = controller_status_t::MODE_IDLE;
   status_.active_cell = -1;
   for (auto* v : {&q_start_, &q_stand_, &q_d_, &qd_d_, &qd_prev_, &qdd_d_, &q_meas_, &qd_meas_,
-                  &tau_ff_, &zero_})
+                  &tau_ff_, &tau_contact_, &zero_})
     v->setZero(n_);
   q_stand_ = robot.nominal_q();
 }
@@ -351,6 +351,13 @@ void Controller::walk_tick(const robot_state_t& s) {
       Eigen::Vector3d(s.base_linvel_world[0], s.base_linvel_world[1], s.base_linvel_world[2]);
   measured.angvel_body =
       Eigen::Vector3d(s.base_angvel_body[0], s.base_angvel_body[1], s.base_angvel_body[2]);
+  const SrbdSetup& setup = world_->setup();
+  if (params_.stop_at_episode_end &&
+      reference_->time_s() + 0.5 * params_.dt_s >= setup.rules.steps * setup.model.dt_s) {
+    enter(controller_status_t::MODE_STOP);  // the episode is over
+    stop_tick();
+    return;
+  }
   const ReferenceSample& ref = reference_->advance(params_.dt_s, &measured);
   if (!reference_->valid()) {
     status_.fault_text = "the SRBD reference diverged: stopping";
@@ -368,6 +375,18 @@ void Controller::walk_tick(const robot_state_t& s) {
     foot_vel[i] = ref.foot_vel_world[i];
   }
   track(t, ref.base_linvel_world, ref.base_angvel_world, foot_vel);
+  if (params_.feedforward_contact_forces) {
+    std::array<Eigen::Vector3d, kMaxWbikLegs> force{};
+    std::array<bool, kMaxWbikLegs> contact{};
+    for (int i = 0; i < legs_; ++i) {
+      force[i] = ref.foot_force_world[i];
+      contact[i] = ref.stance[i] && s.foot_contact[i];  // no push into the air
+    }
+    tau_contact_.setZero();
+    wbik_.add_contact_torques(measured.rot_world, q_meas_, force, contact, tau_contact_);
+    for (int j = 0; j < n_; ++j)
+      command_.tau_ff[j] = impedance_.clamp(j, tau_ff_[j] + tau_contact_[j]);
+  }
   fill_reference_message(ref, s.utime);
   stop_from_ = ref;
 }

@@ -31,9 +31,15 @@ struct ControllerParams {
   Eigen::VectorXd kp, kd;  // impedance gains per joint
   bool gravity_compensation = false;
   bool feedforward_acceleration = true;  // M(q) qdd_d in tau_ff
+  // While walking, -J^T f of the SRBD's contact forces in tau_ff: the legs push the ground as
+  // the reference does instead of waiting for a tracking error to build up.
+  bool feedforward_contact_forces = false;
   double torque_limit_scale = 1.0;
   double stand_up_s = 1.5;     // duration of the stand-up move
   double stop_settle_s = 0.5;  // base settling time when stopping
+  // A policy is evolved for one episode (archive config episode.steps): nothing held it up
+  // beyond, so the walk stops there.
+  bool stop_at_episode_end = true;
   double swing_clearance_m = 0.15;
   bool closed_loop = false;       // re-synchronise the SRBD with the measured base
   double closed_loop_gain = 1.0;  // fraction of the way to the measured state, per SRBD step
@@ -114,7 +120,7 @@ class Controller {
 
   // Joint-space targets and the WBIK warm start.
   Eigen::VectorXd q_start_, q_stand_, q_d_, qd_d_, qd_prev_, qdd_d_, q_meas_, qd_meas_, tau_ff_,
-      zero_;
+      tau_contact_, zero_;
   BasePose ik_base_;
   // Stop: frozen base and feet, swing feet finish their splines.
   ReferenceSample stop_from_;

@@ -9,6 +9,8 @@ void add_controller_options(po::options_description& o) {
                   "Hz, control loop rate")(
       "control.stand_up_s", po::value<double>()->default_value(1.5), "s, stand-up move")(
       "control.stop_settle_s", po::value<double>()->default_value(0.5), "s, base settling on stop")(
+      "control.stop_at_episode_end", po::value<bool>()->default_value(true),
+      "stop a walk after one episode (the policy's evolved horizon)")(
       "impedance.kp", po::value<std::string>()->default_value("150"),
       "N m/rad: one value, one per joint of a leg (HAA HFE KFE), or one per joint")(
       "impedance.kd", po::value<std::string>()->default_value("4"), "N m s/rad, as kp")(
@@ -16,6 +18,8 @@ void add_controller_options(po::options_description& o) {
       "add the legs' gravity torques to tau_ff")("impedance.feedforward_acceleration",
                                                  po::value<bool>()->default_value(true),
                                                  "add M(q) qdd_d to tau_ff")(
+      "impedance.feedforward_contact_forces", po::value<bool>()->default_value(false),
+      "while walking, add -J^T f of the SRBD's contact forces to tau_ff")(
       "impedance.torque_limit_scale", po::value<double>()->default_value(1.0),
       "fraction of the URDF effort limits used to clamp torques")(
       "impedance.damping_kd", po::value<double>()->default_value(2.0),
@@ -86,10 +90,12 @@ ControllerParams controller_params(const Config& c, const RobotModel& robot,
   p.dt_s = 1.0 / c.get_in_range<double>("control.rate", 10.0, 20000.0);
   p.stand_up_s = c.get_in_range<double>("control.stand_up_s", 0.01, 60.0);
   p.stop_settle_s = c.get_in_range<double>("control.stop_settle_s", 0.01, 60.0);
+  p.stop_at_episode_end = c.get<bool>("control.stop_at_episode_end");
   p.kp = per_joint(c, "impedance.kp", robot);
   p.kd = per_joint(c, "impedance.kd", robot);
   p.gravity_compensation = c.get<bool>("impedance.gravity_compensation");
   p.feedforward_acceleration = c.get<bool>("impedance.feedforward_acceleration");
+  p.feedforward_contact_forces = c.get<bool>("impedance.feedforward_contact_forces");
   p.torque_limit_scale = c.get_in_range<double>("impedance.torque_limit_scale", 0.01, 10.0);
   p.damping_kd = c.get_in_range<double>("impedance.damping_kd", 0.0, 1000.0);
   p.wbik.weight_base_position = c.get_in_range<double>("wbik.weight_base_position", 0.0, 1e6);

@@ -18,6 +18,10 @@ double percentile(std::vector<double> v, double p) {
   std::sort(v.begin(), v.end());
   return v[std::min(v.size() - 1, static_cast<size_t>(p * (v.size() - 1) + 0.5))];
 }
+Eigen::Vector3d roll_pitch_yaw(const Eigen::Matrix3d& R) {
+  return {std::atan2(R(2, 1), R(2, 2)), std::asin(std::clamp(-R(2, 0), -1.0, 1.0)),
+          std::atan2(R(1, 0), R(0, 0))};
+}
 }  // namespace
 
 CellTracking track_cell(const RobotModel& robot, const SimulatorParams& sim_params,
@@ -42,7 +46,8 @@ CellTracking track_cell(const RobotModel& robot, const SimulatorParams& sim_para
                      16);
   double residual_sum = 0;
   int residual_n = 0;
-  const int ticks = static_cast<int>((options.stand_s + options.walk_s) / ctrl_params.dt_s);
+  // Up to walk_s of walking after the stand (the controller may stop at its episode end).
+  const int ticks = static_cast<int>((options.stand_s + options.walk_s + 1.0) / ctrl_params.dt_s);
   for (int k = 0; k < ticks; ++k) {
     const double t = k * ctrl_params.dt_s;
     if (!walk_requested && t >= options.stand_s - 0.2 &&
@@ -62,6 +67,12 @@ CellTracking track_cell(const RobotModel& robot, const SimulatorParams& sim_para
     sim.set_command(cmd);
     for (int s = 0; s < options.physics_per_tick; ++s) sim.step();
     if (walking) {
+      if (options.trace_every > 0 && residual_n % options.trace_every == 0) {
+        const ReferenceSample& ref = ctrl.reference()->sample();
+        const BasePose robot_base = base_pose_of(sim.state());
+        out.trace.push_back({out.walked_s, ref.base_pos_world, roll_pitch_yaw(ref.base_rot_world),
+                             robot_base.pos_world, roll_pitch_yaw(robot_base.rot_world)});
+      }
       out.walked_s += ctrl_params.dt_s;
       residual_sum += ctrl.status().wbik_residual;
       ++residual_n;
@@ -72,9 +83,11 @@ CellTracking track_cell(const RobotModel& robot, const SimulatorParams& sim_para
       break;
     }
     if (walking && ctrl.mode() != controller_status_t::MODE_WALK) {
-      out.fault = ctrl.status().fault_text.empty() ? "stopped" : ctrl.status().fault_text;
+      // Without a fault text the controller reached the end of the policy's episode.
+      out.fault = ctrl.status().fault_text;
       break;
     }
+    if (walking && out.walked_s >= options.walk_s - 0.5 * ctrl_params.dt_s) break;
   }
   if (!walking && !out.fell) out.fault = "never started walking: " + ctrl.status().fault_text;
   const Eigen::Vector3d robot_end = base_pose_of(sim.state()).pos_world;

@@ -16,6 +16,14 @@ struct TrackOptions {
   double walk_s = 10.0;      // s of walking per cell (the episode length)
   double stand_s = 0.6;      // s standing (stand-up included) before the walk
   int physics_per_tick = 1;  // simulator steps per controller tick (dt_control / dt_physics)
+  int trace_every = 0;       // > 0: record a TraceRow every this many ticks while walking
+};
+
+// Reference and robot trunk while walking (world; yaw/roll/pitch as Euler ZYX, rad).
+struct TraceRow {
+  double t_s = 0;
+  Eigen::Vector3d ref_pos = Eigen::Vector3d::Zero(), ref_rpy = Eigen::Vector3d::Zero();
+  Eigen::Vector3d robot_pos = Eigen::Vector3d::Zero(), robot_rpy = Eigen::Vector3d::Zero();
 };
 
 struct CellTracking {
@@ -29,6 +37,7 @@ struct CellTracking {
   double heading_error_deg = 0;     // angle between the two displacements
   double mean_wbik_residual_m = 0;  // mean WBIK task error while walking (m)
   double compute_p50_us = 0, compute_p99_us = 0;  // controller tick compute time
+  std::vector<TraceRow> trace;                    // with TrackOptions::trace_every > 0
 };
 
 // Tracks one cell. `robot` and the parameters are shared; the archive is already loaded.

@@ -31,7 +31,9 @@ int main(int argc, char** argv) {
         "cells", po::value<std::string>()->default_value("all"),
         "cells to track: all, or a list such as \"0 45 90\"")(
         "walk_s", po::value<double>()->default_value(10.0), "s of walking per cell")(
-        "threads", po::value<int>()->default_value(2), "cells tracked in parallel");
+        "threads", po::value<int>()->default_value(2), "cells tracked in parallel")(
+        "trace", po::value<bool>()->default_value(false),
+        "also write DIR/trace/cell_NNN.csv: reference and robot trunk at 100 Hz");
     if (!cfg.parse(argc, argv)) return 0;
     if (!cfg.has("archive")) cfg.fail("archive", "is required (an archive.lcmbin file)");
     const fs::path archive_path = cfg.get<std::string>("archive");
@@ -45,6 +47,9 @@ int main(int argc, char** argv) {
     opt.physics_per_tick =
         std::max(1, static_cast<int>(std::lround(ctrl_params.dt_s / sim_params.world.dt_s)));
     const int threads = cfg.get_in_range<int>("threads", 1, 64);
+    const bool trace = cfg.get<bool>("trace");
+    if (trace)
+      opt.trace_every = std::max(1, static_cast<int>(std::lround(0.01 / ctrl_params.dt_s)));
 
     std::vector<int> cells;
     if (cfg.get<std::string>("cells") == "all") {
@@ -121,6 +126,23 @@ int main(int argc, char** argv) {
       f << "  ]\n}\n";
     }
     fs::rename(json.string() + ".tmp", json);
+    if (trace) {
+      fs::create_directories(out_dir / "trace");
+      for (const auto& r : results) {
+        char name[32];
+        std::snprintf(name, sizeof name, "cell_%03d.csv", r.cell);
+        std::ofstream f(out_dir / "trace" / name);
+        f << "t_s,ref_x,ref_y,ref_z,ref_roll,ref_pitch,ref_yaw,robot_x,robot_y,robot_z,robot_roll,"
+             "robot_pitch,robot_yaw\n";
+        for (const auto& row : r.trace) {
+          f << row.t_s;
+          for (const auto* v : {&row.ref_pos, &row.ref_rpy, &row.robot_pos, &row.robot_rpy})
+            f << ',' << (*v)[0] << ',' << (*v)[1] << ',' << (*v)[2];
+          f << '\n';
+        }
+      }
+      std::printf("  wrote %zu traces to %s\n", results.size(), (out_dir / "trace").c_str());
+    }
     std::printf(
         "evoloco-track: %d/%d cells tracked without falling, median position error "
         "ratio %.3f, median heading error %.1f deg, controller compute p50 %.1f us p99 "
