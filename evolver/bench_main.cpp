@@ -90,7 +90,7 @@ int main(int argc, char** argv) {
                                 "episodes per batched measurement")(
         "scalar-genomes", po::value<int>()->default_value(256), "episodes per scalar measurement")(
         "repeat", po::value<int>()->default_value(3), "timed runs per row (best is kept)")(
-        "evolve-evals", po::value<int64_t>()->default_value(40000),
+        "evolve-evals", po::value<int64_t>()->default_value(100000),
         "episodes of the seeded evolution that provides whole-episode elites")(
         "json", po::value<std::string>()->default_value(""), "write the figures to this file")(
         "seed", po::value<uint64_t>()->default_value(1), "seed of the evolution and random set")(
