@@ -529,6 +529,24 @@ void BatchedEvaluator::evaluate(std::span<const float> genomes, std::span<Evalua
       }
     };
     for (int l = 0; l < kLanes; ++l) load(l);
+    // episode.fall_margin_steps: a lane that finished its episode upright keeps running until
+    // margin_end only to see whether it falls; its result waits in pending.
+    uint32_t in_margin = 0;
+    int margin_end[kLanes] = {};
+    Evaluation pending[kLanes];
+    EpisodeSums pending_sums[kLanes];
+    const auto finish_margin = [&](int l, bool fell) {
+      Evaluation e = pending[l];
+      if (fell) {
+        EpisodeSums sums = pending_sums[l];
+        sums.fallen_steps = 1;  // as run_episode: counted once
+        e.fitness = episode_fitness(sums, e.final_x, e.final_y, k.rules.steps, k.weights);
+      }
+      in_margin &= ~(1u << l);
+      out[static_cast<size_t>(genome[l])] = e;
+      --active;
+      load(l);
+    };
     VI invalid, terminated;
     // ANYmal's shape (4 feet, 5 hidden) unrolled; any other shape through the general loop.
     const bool anymal = k.n == 4 && k.shape.num_hidden == 5;
@@ -543,6 +561,10 @@ void BatchedEvaluator::evaluate(std::span<const float> genomes, std::span<Evalua
           continue;
         }
         const Lanes& s = *lanes;
+        if (in_margin & (1u << l)) {  // ended early within the margin: non-finite or a rule
+          finish_margin(l, lane(invalid, l) || lane(s.s_fallen, l) > 0);
+          continue;
+        }
         Evaluation e;
         e.steps = lane(s.steps, l);
         if (!lane(invalid, l)) {
@@ -565,10 +587,22 @@ void BatchedEvaluator::evaluate(std::span<const float> genomes, std::span<Evalua
           e.heading = std::atan2(e.final_y, e.final_x);
           e.cell = heading_cell(e.heading, k.num_cells);
           e.fitness = episode_fitness(sums, e.final_x, e.final_y, k.rules.steps, k.weights);
+          if (k.rules.fall_margin_steps > 0 && !lane(terminated, l) && sums.fallen_steps == 0) {
+            pending[l] = e;
+            pending_sums[l] = sums;
+            margin_end[l] = e.steps + k.rules.fall_margin_steps;
+            in_margin |= 1u << l;
+            continue;
+          }
         }
         out[static_cast<size_t>(genome[l])] = e;
         --active;
         load(l);
+      }
+      for (uint32_t m = in_margin; m;) {
+        const int l = __builtin_ctz(m);
+        m &= m - 1;
+        if (lane(lanes->steps, l) >= margin_end[l]) finish_margin(l, lane(lanes->s_fallen, l) > 0);
       }
     }
   };

@@ -17,6 +17,10 @@ struct EpisodeRules {
   double max_tilt_rad = 0.8;   // |roll| or |pitch| (Euler XYZ a, b) above: fallen
   ViolationRule on_fall = ViolationRule::penalise;
   ViolationRule on_box = ViolationRule::penalise;  // a stance foot outside its box
+  // Steps run after the episode only to see whether the body falls (a non-finite state counts
+  // as a fall): a policy that collapses just after its horizon is no survivor for a robot that
+  // has to stop safely. Results (position, sums) are those at the episode end.
+  int fall_margin_steps = 0;
 };
 
 // fitness = D - lateral * lat_rms - yaw * yaw_dev - tilt * tilt_ms - height * height_ms
@@ -118,6 +122,17 @@ EpisodeResult run_episode(const PolicyRunner& runner, std::span<const float> par
   r.final_x = s.p_world.x() - x0;
   r.final_y = s.p_world.y() - y0;
   r.final_yaw = heading_yaw(s.R_world_body);
+  if (!r.terminated && sums.fallen_steps == 0) {
+    for (int t = 0; t < rules.fall_margin_steps; ++t) {
+      runner.step(s, params, &applied);
+      const Eigen::Vector3d e = euler_xyz(s.R_world_body);
+      if (!all_finite(s) || s.p_world.z() < rules.min_height_m ||
+          std::abs(e.x()) > rules.max_tilt_rad || std::abs(e.y()) > rules.max_tilt_rad) {
+        sums.fallen_steps = 1;  // counted once: fall_event applies, the fraction barely moves
+        break;
+      }
+    }
+  }
   r.heading = std::atan2(r.final_y, r.final_x);
   r.cell = heading_cell(r.heading, num_cells);
   r.fitness = episode_fitness(sums, r.final_x, r.final_y, rules.steps, weights);

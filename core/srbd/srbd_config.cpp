@@ -54,6 +54,8 @@ void add_srbd_options(po::options_description& o) {
       "episode.on_fall", po::value<std::string>()->default_value("penalise"),
       "penalise | terminate")("episode.on_box", po::value<std::string>()->default_value("penalise"),
                               "penalise | terminate")(
+      "episode.fall_margin_steps", po::value<int>()->default_value(0),
+      "steps run after the episode only to check that the body does not fall")(
       "fitness.lateral", po::value<double>()->default_value(1.0), "weight, per m RMS")(
       "fitness.yaw", po::value<double>()->default_value(2.0),
       "weight of mean 1 - cos(yaw - alpha)")(
@@ -116,6 +118,7 @@ SrbdSetup srbd_setup(const Config& c) {
   s.rules.max_tilt_rad = c.get_in_range<double>("episode.max_tilt", 0.0, 4.0);
   s.rules.on_fall = rule(c, "episode.on_fall");
   s.rules.on_box = rule(c, "episode.on_box");
+  s.rules.fall_margin_steps = c.get_in_range<int>("episode.fall_margin_steps", 0, 10000000);
   s.weights.lateral = c.get_in_range<double>("fitness.lateral", 0.0, 1e6);
   s.weights.yaw = c.get_in_range<double>("fitness.yaw", 0.0, 1e6);
   s.weights.tilt = c.get_in_range<double>("fitness.tilt", 0.0, 1e6);

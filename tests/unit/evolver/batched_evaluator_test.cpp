@@ -173,6 +173,12 @@ TEST(BatchedEvaluator, AgreesWithScalarForEveryOption) {
        }},
       {"on_fall penalise", [](SrbdSetup& s) { s.rules.on_fall = ViolationRule::penalise; }},
       {"on_box terminate", [](SrbdSetup& s) { s.rules.on_box = ViolationRule::terminate; }},
+      {"fall margin 150 steps", [](SrbdSetup& s) { s.rules.fall_margin_steps = 150; }},
+      {"fall margin, on_fall penalise",
+       [](SrbdSetup& s) {
+         s.rules.fall_margin_steps = 150;
+         s.rules.on_fall = ViolationRule::penalise;
+       }},
       {"no unload outside box", [](SrbdSetup& s) { s.model.unload_outside_box = false; }},
       {"normal force min 20 N, mu 0.6",
        [](SrbdSetup& s) {

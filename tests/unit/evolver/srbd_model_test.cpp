@@ -201,5 +201,44 @@ TEST(SrbdModel, ZeroPolicyTrotsInPlaceForAWholeEpisode) {
   EXPECT_LT(max_z, model.parameters().start_height + 0.1);
 }
 
+// A fall just after the episode (within fall_margin_steps) costs fall_event; results are those
+// at the episode end, and a policy that stays up is not affected.
+TEST(SrbdModel, FallMarginCatchesAFallJustAfterTheEpisode) {
+  SrbdModel model(anymal_parameters(), Gait::trot());
+  PolicyRunner runner(model, {});
+  EpisodeRules rules;
+  rules.on_fall = ViolationRule::terminate;
+  FitnessWeights w;
+  w.fall_event = 20;
+  // A random policy that falls at some step k.
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<float> u(-0.5f, 0.5f);
+  std::vector<float> params(runner.shape().num_params());
+  EpisodeResult fell;
+  for (int trial = 0; trial < 100 && !(fell.terminated && fell.steps > 20); ++trial) {
+    for (auto& p : params) p = u(rng);
+    fell = run_episode(runner, params, rules, w, 180);
+  }
+  ASSERT_TRUE(fell.terminated && fell.steps > 20) << "no falling policy found";
+  rules.steps = fell.steps - 5;  // the episode ends 5 steps before the fall
+  const EpisodeResult before = run_episode(runner, params, rules, w, 180);
+  EXPECT_FALSE(before.terminated);
+  rules.fall_margin_steps = 10;
+  const EpisodeResult margin = run_episode(runner, params, rules, w, 180);
+  EXPECT_TRUE(margin.valid);
+  EXPECT_EQ(margin.steps, before.steps);
+  EXPECT_EQ(margin.final_x, before.final_x);
+  EXPECT_EQ(margin.final_y, before.final_y);
+  EXPECT_EQ(margin.cell, before.cell);
+  EXPECT_LT(margin.fitness, before.fitness - 19.9);
+  // Standing still never falls: the margin changes nothing.
+  const std::vector<float> zero(params.size(), 0.0f);
+  rules.steps = 300;
+  rules.fall_margin_steps = 0;
+  const EpisodeResult still = run_episode(runner, zero, rules, w, 180);
+  rules.fall_margin_steps = 200;
+  EXPECT_EQ(run_episode(runner, zero, rules, w, 180).fitness, still.fitness);
+}
+
 }  // namespace
 }  // namespace evoloco
