@@ -5,9 +5,9 @@
 #include <cstring>
 #include <stdexcept>
 #include <string>
-#include <thread>
 
 #include "evolver/simd_lanes.h"
+#include "evolver/worker_pool.h"
 
 namespace evoloco {
 
@@ -489,6 +489,7 @@ BatchedEvaluator::BatchedEvaluator(const SrbdWorld& world, int num_cells, int th
   }
   k->derive(in);
   kernel_ = std::move(k);
+  pool_ = std::make_unique<WorkerPool>(threads - 1);
 }
 
 BatchedEvaluator::~BatchedEvaluator() = default;
@@ -610,10 +611,7 @@ void BatchedEvaluator::evaluate(std::span<const float> genomes, std::span<Evalua
     work();
     return;
   }
-  std::vector<std::jthread> pool;
-  pool.reserve(threads_ - 1);
-  for (int t = 1; t < threads_; ++t) pool.emplace_back(work);
-  work();
+  pool_->run([&](int) { work(); });
 }
 
 }  // namespace evoloco

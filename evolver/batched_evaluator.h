@@ -19,6 +19,7 @@
 namespace evoloco {
 
 struct BatchedKernel;  // evolver/batched_evaluator.cpp
+class WorkerPool;      // evolver/worker_pool.h
 
 class BatchedEvaluator : public BatchEvaluator {
  public:
@@ -39,6 +40,7 @@ class BatchedEvaluator : public BatchEvaluator {
   int num_cells_;
   int threads_;
   std::unique_ptr<const BatchedKernel> kernel_;
+  std::unique_ptr<WorkerPool> pool_;  // threads - 1 workers, kept between batches
 };
 
 }  // namespace evoloco
