@@ -422,7 +422,8 @@ void Controller::stop_tick() {
   t.base.rot_world = stop_from_.base_rot_world *
                      rotation_exp(b.s * rotation_log(stop_from_.base_rot_world.transpose() *
                                                      stop_base_goal_.rot_world));
-  std::array<Eigen::Vector3d, kMaxWbikLegs> foot_vel{};
+  std::array<Eigen::Vector3d, kMaxWbikLegs> foot_vel;
+  foot_vel.fill(Eigen::Vector3d::Zero());  // Eigen's default constructor leaves them undefined
   for (int i = 0; i < legs_; ++i) {
     Eigen::Vector3d p = stop_from_.foot_pos_world[i];
     if (!stop_from_.stance[i] && reference_) {
