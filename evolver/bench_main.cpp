@@ -3,7 +3,8 @@
 // evolution whose episodes run every step, repeated to fill the set) and on random policies
 // (uniform in map_elites.init_range; they fall early, so episodes/s overstates the work).
 // Prints a table and writes the figures to --json FILE (key steps_per_s: batched, 2 threads,
-// whole-episode policies).
+// whole-episode policies). Rows "-b256" evaluate in calls of one generation (map_elites.batch),
+// as the evolver does: lanes drain at the end of every call.
 #include <sys/resource.h>
 
 #include <algorithm>
@@ -40,9 +41,10 @@ double cpu_time_s() {
   return u.ru_utime.tv_sec + u.ru_stime.tv_sec + 1e-6 * (u.ru_utime.tv_usec + u.ru_stime.tv_usec);
 }
 
-// Best of `repeat` timed evaluations of the whole set.
+// Best of `repeat` timed evaluations of the whole set, in calls of `chunk` genomes (0: one call;
+// the evolver calls with one generation, map_elites.batch).
 Row measure(const std::string& kind, const std::string& set, int threads, const SrbdWorld& world,
-            int num_cells, const std::vector<float>& genomes, int repeat) {
+            int num_cells, const std::vector<float>& genomes, int repeat, size_t chunk = 0) {
   const auto ev = make_evaluator(kind, world, num_cells, threads);
   const size_t n = genomes.size() / ev->num_params();
   std::vector<Evaluation> out(n);
@@ -50,7 +52,13 @@ Row measure(const std::string& kind, const std::string& set, int threads, const 
   for (int k = 0; k < repeat; ++k) {
     const double c0 = cpu_time_s();
     const auto t0 = std::chrono::steady_clock::now();
-    ev->evaluate(genomes, out);
+    const size_t P = static_cast<size_t>(ev->num_params());
+    const size_t step = chunk > 0 ? chunk : n;
+    for (size_t b = 0; b < n; b += step) {
+      const size_t m = std::min(step, n - b);
+      ev->evaluate(std::span<const float>(genomes).subspan(b * P, m * P),
+                   std::span<Evaluation>(out).subspan(b, m));
+    }
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (s < r.seconds) {
       r.seconds = s;
@@ -126,6 +134,7 @@ int main(int argc, char** argv) {
     MapElitesSettings mes;
     mes.num_cells = num_cells;
     mes.batch = cfg.get_in_range<int>("map_elites.batch", 1, 1000000);
+    const size_t batch = static_cast<size_t>(mes.batch);
     MapElites me(mes, P);
     {
       const auto ev = make_evaluator("batched", world, num_cells, 2);
@@ -174,14 +183,19 @@ int main(int argc, char** argv) {
       rows.push_back(measure("batched", "whole", threads, world, num_cells, whole_b, repeat));
       rows.push_back(measure("scalar", "random", threads, world, num_cells, random_s, repeat));
       rows.push_back(measure("batched", "random", threads, world, num_cells, random, repeat));
+      const std::string b = "-b" + std::to_string(batch);
+      rows.push_back(
+          measure("batched", "whole" + b, threads, world, num_cells, whole_b, repeat, batch));
+      rows.push_back(
+          measure("batched", "random" + b, threads, world, num_cells, random, repeat, batch));
     }
     const std::string load_after = load_text();
     const double T = setup.rules.steps;
     std::printf("load average before %s, after %s\n", load_before.c_str(), load_after.c_str());
-    std::printf("%-8s %-7s %7s %9s %11s %8s %12s %14s %12s %13s\n", "eval", "set", "threads",
+    std::printf("%-8s %-12s %7s %9s %11s %8s %12s %14s %12s %13s\n", "eval", "set", "threads",
                 "episodes", "steps", "s", "steps/s", "full-ep eq/s", "episodes/s", "steps/CPU-s");
     for (const Row& r : rows) {
-      std::printf("%-8s %-7s %7d %9lld %11lld %8.3f %11.2fM %14.0f %12.0f %12.2fM\n",
+      std::printf("%-8s %-12s %7d %9lld %11lld %8.3f %11.2fM %14.0f %12.0f %12.2fM\n",
                   r.evaluator.c_str(), r.set.c_str(), r.threads, static_cast<long long>(r.episodes),
                   static_cast<long long>(r.steps), r.seconds, r.steps_per_s() / 1e6,
                   r.steps_per_s() / T, r.episodes / r.seconds, r.steps_per_cpu_s() / 1e6);
