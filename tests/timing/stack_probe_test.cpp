@@ -50,6 +50,7 @@ TEST(StackProbe, CountsGapsAndMatchesCommandsToTheirStates) {
   b.state(5, robot_state_t::FLAG_WATCHDOG, /*rejected=*/2);
   b.status(0);
   b.status(controller_status_t::FAULT_TILT, "trunk tilt");
+  b.status(controller_status_t::FAULT_TILT, "walk refused: stand first");  // follows the fault
   b.probe.set_recording(false);
   b.state(6);  // after the window
   b.command(8, 6);
@@ -57,7 +58,7 @@ TEST(StackProbe, CountsGapsAndMatchesCommandsToTheirStates) {
   const ProbeFigures& f = b.probe.figures();
   EXPECT_EQ(f.states, 3);
   EXPECT_EQ(f.commands, 5);
-  EXPECT_EQ(f.statuses, 2);
+  EXPECT_EQ(f.statuses, 3);
   EXPECT_EQ(f.states_missing, 2);
   EXPECT_EQ(f.commands_missing, 2);
   EXPECT_EQ(f.latency_us.size(), 3u);
@@ -72,6 +73,14 @@ TEST(StackProbe, CountsGapsAndMatchesCommandsToTheirStates) {
   EXPECT_EQ(f.undecodable, 0);
   EXPECT_GT(f.window_s(), 0);
   EXPECT_EQ(b.probe.mode(), +controller_status_t::MODE_STAND);
+}
+
+TEST(StackProbe, NamesFaultBits) {
+  EXPECT_EQ(fault_names(0), "none");
+  EXPECT_EQ(fault_names(controller_status_t::FAULT_STALE_STATE), "stale state");
+  const int32_t tilt_robot_unknown =
+      int32_t{controller_status_t::FAULT_TILT} + controller_status_t::FAULT_ROBOT + 64;
+  EXPECT_EQ(fault_names(tilt_robot_unknown), "tilt, robot, other");
 }
 
 TEST(StackProbe, CountsUndecodableMessages) {

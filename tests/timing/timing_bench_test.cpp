@@ -24,6 +24,10 @@ BenchOptions short_bench(const testing::ScratchDir& dir) {
   o.work_dir = dir.path();
   o.duration_s = 8;
   o.warmup_s = 2.5;
+  // This VM has stalled a vCPU for 40-100 ms now and then (even under SCHED_FIFO): allow a
+  // second without a state, so such a stall is counted in the figures instead of ending the run
+  // in damping.
+  o.state_timeout_ms = 1000;
   return o;
 }
 

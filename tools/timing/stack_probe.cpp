@@ -4,6 +4,23 @@
 
 namespace evoloco {
 
+std::string fault_names(int32_t faults) {
+  if (faults == 0) return "none";
+  std::string out;
+  const auto add = [&](int32_t bit, const char* name) {
+    if (faults & bit) out += (out.empty() ? "" : ", ") + std::string(name);
+  };
+  add(controller_status_t::FAULT_STALE_STATE, "stale state");
+  add(controller_status_t::FAULT_TILT, "tilt");
+  add(controller_status_t::FAULT_LOW_BASE, "low base");
+  add(controller_status_t::FAULT_ROBOT, "robot");
+  const int32_t known = int32_t{controller_status_t::FAULT_STALE_STATE} +
+                        controller_status_t::FAULT_TILT + controller_status_t::FAULT_LOW_BASE +
+                        controller_status_t::FAULT_ROBOT;
+  if (faults & ~known) out += (out.empty() ? "" : ", ") + std::string("other");
+  return out;
+}
+
 StackProbe::StackProbe(LcmBus& bus, size_t expected_commands) : bus_(bus) {
   ring_seq_.fill(-1);
   f_.latency_us.reserve(expected_commands);
@@ -100,10 +117,9 @@ void StackProbe::on_status(const lcm::ReceiveBuffer& rb) {
   mode_ = status_.mode;
   if (recording_) {
     ++f_.statuses;
-    if (status_.faults) {
-      f_.faults |= status_.faults;
-      f_.fault_text = status_.fault_text;
-    }
+    // The first fault's text: the latched one (later texts may be refusals that follow it).
+    if (status_.faults && !f_.faults) f_.fault_text = status_.fault_text;
+    f_.faults |= status_.faults;
   }
 }
 

@@ -25,16 +25,19 @@ struct ProbeFigures {
   int64_t states = 0, commands = 0, statuses = 0;
   int64_t states_missing = 0, commands_missing = 0;  // gaps in seq
   int64_t undecodable = 0;
-  int64_t unmatched_commands = 0;  // answering a state the probe did not see (or too old)
-  int64_t states_answered = 0;     // distinct states answered by at least one command
-  int64_t watchdog_states = 0;     // states with FLAG_WATCHDOG
-  int64_t fallen_states = 0;       // states with FLAG_FALLEN
-  int64_t rejected_commands = 0;   // increase of the robot's rejection counters
-  int32_t faults = 0;              // controller faults seen (OR)
-  std::string fault_text;
+  int64_t unmatched_commands = 0;     // answering a state the probe did not see (or too old)
+  int64_t states_answered = 0;        // distinct states answered by at least one command
+  int64_t watchdog_states = 0;        // states with FLAG_WATCHDOG
+  int64_t fallen_states = 0;          // states with FLAG_FALLEN
+  int64_t rejected_commands = 0;      // increase of the robot's rejection counters
+  int32_t faults = 0;                 // controller faults seen (OR of FAULT_*)
+  std::string fault_text;             // the text of the first fault seen
   int64_t first_ns = 0, last_ns = 0;  // CLOCK_MONOTONIC, recording window
   double window_s() const { return (last_ns - first_ns) * 1e-9; }
 };
+
+// "stale state, tilt" for a controller_status_t::faults mask; "none" for 0.
+std::string fault_names(int32_t faults);
 
 class StackProbe {
  public:

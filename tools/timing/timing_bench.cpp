@@ -165,7 +165,9 @@ PhaseResult run_phase(const BenchOptions& o, const std::string& name, int load_w
                                      "--realtime.lock_memory",
                                      o.lock_memory ? "true" : "false",
                                      "--realtime.cpu",
-                                     std::to_string(o.controller_cpu)};
+                                     std::to_string(o.controller_cpu),
+                                     "--control.state_timeout_ms",
+                                     fmt(o.state_timeout_ms, 1)};
   if (!o.archive.empty()) {
     ctrl_args.push_back("--archive");
     ctrl_args.push_back(o.archive);
@@ -201,6 +203,7 @@ PhaseResult run_phase(const BenchOptions& o, const std::string& name, int load_w
   int64_t next_heading_ns = 0;
   double last_x = 0, last_y = 0;
   int64_t last_pos_ns = 0;
+  int64_t last_stand_ns = 0;
   while (monotonic_ns() < measure_to) {
     probe.spin(2);
     const int64_t now = monotonic_ns();
@@ -211,6 +214,12 @@ PhaseResult run_phase(const BenchOptions& o, const std::string& name, int load_w
       last_x = probe.state().base_pos_world[0];
       last_y = probe.state().base_pos_world[1];
       last_pos_ns = now;
+    }
+    // After a fault (counted in the figures) stand up again and go on, at most every 2 s.
+    if (probe.mode() == controller_status_t::MODE_DAMP && now - last_stand_ns > 2'000'000'000) {
+      send_select(bus, policy_select_t::COMMAND_STAND, 0);
+      last_stand_ns = now;
+      walking = false;
     }
     if (!o.archive.empty() && !o.headings_deg.empty()) {
       if (!walking && probe.mode() == controller_status_t::MODE_STAND) {
@@ -299,7 +308,7 @@ std::string results_table(const std::vector<PhaseResult>& phases) {
            std::to_string(p.probe.watchdog_states);
   });
   row("controller faults", [](const PhaseResult& p) {
-    return p.probe.faults ? std::to_string(p.probe.faults) + " (" + p.probe.fault_text + ")"
+    return p.probe.faults ? fault_names(p.probe.faults) + " (" + p.probe.fault_text + ")"
                           : std::string("none");
   });
   row("base path walked in the window (m)",

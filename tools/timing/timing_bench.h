@@ -29,7 +29,10 @@ struct BenchOptions {
   int fifo_priority = 80;  // controller and simulator; the probe runs 20 below; 0: no SCHED_FIFO
   bool lock_memory = true;
   int controller_cpu = 1;  // -1: any
-  int simulator_cpu = 0;   // -1: any
+  // ms without a state before the controller faults and damps (its default; a test may allow
+  // more, so that a stalled machine cannot end the run in damping).
+  double state_timeout_ms = 50;
+  int simulator_cpu = 0;  // -1: any
 };
 
 struct PhaseResult {
