@@ -56,6 +56,9 @@ int main(int argc, char** argv) {
         "threads", po::value<int>()->default_value(2), "evaluation threads")(
         "evaluator", po::value<std::string>()->default_value("batched"),
         "batched (SIMD lanes, the default) or scalar (the reference)")(
+        "verify-elites", po::value<bool>()->default_value(true),
+        "batched: re-evaluate every would-be elite with the scalar reference before it enters "
+        "the archive (the archive then holds what the controller's double-precision SRBD does)")(
         "out", po::value<std::string>()->default_value("out/evolver"), "output folder")(
         "resume", po::value<bool>()->default_value(false)->implicit_value(true),
         "continue from OUT/checkpoint.bin when it exists")(
@@ -124,6 +127,11 @@ int main(int argc, char** argv) {
     ro.resume = cfg.get<bool>("resume");
     ro.config_text = search_text(config_text);
     EvolverRun run(me, evaluator, ro);
+    std::unique_ptr<BatchEvaluator> verifier;
+    if (evaluator_kind == "batched" && cfg.get<bool>("verify-elites")) {
+      verifier = make_evaluator("scalar", world, mes.num_cells, threads);
+      run.set_verifier(verifier.get());
+    }
 
     ArchiveInfo info;
     info.robot = world.robot_name();
@@ -262,12 +270,13 @@ int main(int argc, char** argv) {
     std::printf(
         "evoloco-evolver: %lld episodes (%lld invalid), %.3g steps in %.1f s = %.3g "
         "steps/s; coverage %d/%d, QD %.1f, best %.2f m, median %.2f m; full coverage "
-        "at %.1f s\n  wrote %s/{archive.lcmbin,cells.csv,progress.csv,summary.json,"
-        "checkpoint.bin} (archive %s)\n",
+        "at %.1f s; %lld would-be elites verified by the reference\n  wrote "
+        "%s/{archive.lcmbin,cells.csv,progress.csv,summary.json,checkpoint.bin} (archive %s)\n",
         static_cast<long long>(c.evaluations), static_cast<long long>(c.invalid),
         static_cast<double>(c.steps), c.wall_s, c.wall_s > 0 ? c.steps / c.wall_s : 0.0,
         me.coverage(), mes.num_cells, me.qd_score(), me.best_distance(), me.median_distance(),
-        c.full_coverage_s, out.c_str(), archive->archive_id.c_str());
+        c.full_coverage_s, static_cast<long long>(c.verified), out.c_str(),
+        archive->archive_id.c_str());
     return 0;
   });
 }

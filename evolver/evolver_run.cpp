@@ -1,5 +1,6 @@
 #include "evolver/evolver_run.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <fstream>
@@ -126,6 +127,10 @@ RunCounters EvolverRun::run(const AfterBatch& after_batch, const std::function<b
   const int B = me_.settings().batch;
   std::vector<float> genomes;
   std::vector<Evaluation> evals(B);
+  std::vector<size_t> verify_index;
+  std::vector<float> verify_genomes;
+  std::vector<Evaluation> verify_evals;
+  const size_t P = static_cast<size_t>(eval_.num_params());
   auto spent = [&] {
     if (opt_.budget_evals > 0 && c_.evaluations >= opt_.budget_evals) return true;
     if (opt_.budget_s > 0 && c_.wall_s >= opt_.budget_s) return true;
@@ -134,6 +139,26 @@ RunCounters EvolverRun::run(const AfterBatch& after_batch, const std::function<b
   while (!spent() && !(stop && stop())) {
     me_.make_batch(opt_.seed, c_.generation, genomes);
     eval_.evaluate(genomes, evals);
+    if (verifier_) {
+      verify_index.clear();
+      for (size_t i = 0; i < evals.size(); ++i) {
+        const Evaluation& e = evals[i];
+        if (!e.valid) continue;
+        const Elite& cell = me_.cells()[static_cast<size_t>(e.cell)];
+        if (!cell.filled || e.fitness > cell.fitness) verify_index.push_back(i);
+      }
+      if (!verify_index.empty()) {
+        verify_genomes.resize(verify_index.size() * P);
+        verify_evals.resize(verify_index.size());
+        for (size_t k = 0; k < verify_index.size(); ++k) {
+          std::copy_n(genomes.begin() + static_cast<std::ptrdiff_t>(verify_index[k] * P), P,
+                      verify_genomes.begin() + static_cast<std::ptrdiff_t>(k * P));
+        }
+        verifier_->evaluate(verify_genomes, verify_evals);
+        for (size_t k = 0; k < verify_index.size(); ++k) evals[verify_index[k]] = verify_evals[k];
+        c_.verified += static_cast<int64_t>(verify_index.size());
+      }
+    }
     const int changed = me_.insert(genomes, evals);
     ++c_.generation;
     c_.evaluations += B;

@@ -20,6 +20,7 @@ struct RunCounters {
   double wall_s = 0;            // s, evolver time (continues over resumes)
   double full_coverage_s = -1;  // s, when all cells were first filled
   int64_t full_coverage_evaluations = -1;
+  int64_t verified = 0;  // would-be elites re-evaluated by the verifier (this process only)
 };
 
 struct RunOptions {
@@ -36,6 +37,12 @@ class EvolverRun {
  public:
   EvolverRun(MapElites& me, BatchEvaluator& evaluator, const RunOptions& options);
 
+  // Optional: every evaluation that would improve its cell is evaluated again by `verifier`
+  // (the double-precision reference) and that result is inserted. The fast evaluator's float
+  // rounding grows chaotically over an episode, so an elite it finds can fall in the reference
+  // the controller runs; with a verifier the archive holds reference results only.
+  void set_verifier(BatchEvaluator* verifier) { verifier_ = verifier; }
+
   // Called after every batch with the counters and the number of cells that changed.
   using AfterBatch = std::function<void(const RunCounters&, int changed)>;
   // Runs until a budget is spent (or stop() returns true); writes a final checkpoint.
@@ -49,6 +56,7 @@ class EvolverRun {
 
   MapElites& me_;
   BatchEvaluator& eval_;
+  BatchEvaluator* verifier_ = nullptr;
   RunOptions opt_;
   RunCounters c_;
   bool resumed_ = false;

@@ -19,7 +19,8 @@ struct EpisodeRules {
   ViolationRule on_box = ViolationRule::penalise;  // a stance foot outside its box
   // Steps run after the episode only to see whether the body falls (a non-finite state counts
   // as a fall): a policy that collapses just after its horizon is no survivor for a robot that
-  // has to stop safely. Results (position, sums) are those at the episode end.
+  // has to stop safely. Results (position, sums) are those at the episode end; a box violation
+  // with on_box = terminate ends the margin without a fall.
   int fall_margin_steps = 0;
 };
 
@@ -130,6 +131,13 @@ EpisodeResult run_episode(const PolicyRunner& runner, std::span<const float> par
           std::abs(e.x()) > rules.max_tilt_rad || std::abs(e.y()) > rules.max_tilt_rad) {
         sums.fallen_steps = 1;  // counted once: fall_event applies, the fraction barely moves
         break;
+      }
+      if (rules.on_box == ViolationRule::terminate) {  // a terminating rule ends the margin too
+        bool outside = false;
+        for (int i = 0; i < model.num_feet(); ++i) {
+          outside |= s.feet[i].stance && model.box_excess(model.foot_offset_body(s, i)) > 0;
+        }
+        if (outside) break;
       }
     }
   }

@@ -189,6 +189,7 @@ TEST(BatchedEvaluator, AgreesWithScalarForEveryOption) {
       {"jump gait, start low", [](SrbdSetup& s) {
          s.gait = Gait::make("jump", 60, 20, {40, 40, 40, 40});
          s.model.start_height_offset_m = -0.05;
+         s.model.box_half_extent.z() = 0.10;  // as jump.ini: the low start needs the room
        }}};
   for (const Variant& v : variants) {
     SrbdSetup s = base;

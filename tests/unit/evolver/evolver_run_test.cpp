@@ -136,5 +136,39 @@ TEST(EvolverRun, RefusesACheckpointOfAnotherSeed) {
   EXPECT_THROW(EvolverRun(me, ev, o), std::runtime_error);
 }
 
+// With the reference as verifier, the batched run's archive holds reference results only:
+// every elite re-evaluated by the scalar evaluator gives its stored fitness and cell exactly.
+// Without it, float rounding lets some elites keep results the reference does not reproduce.
+TEST(EvolverRun, VerifiedBatchedArchiveHoldsReferenceResults) {
+  SrbdSetup setup = short_setup();
+  setup.rules.steps = 400;  // long enough for float and double to part on some elites
+  const SrbdWorld world(setup);
+  const auto mismatches = [&](bool verify, int64_t* verified) {
+    MapElites me(small_settings(), world.runner().shape().num_params());
+    const auto batched = make_evaluator("batched", world, me.settings().num_cells, 2);
+    ScalarEvaluator reference(world, me.settings().num_cells, 2);
+    RunOptions o;
+    o.seed = 7;
+    o.budget_evals = 3200;
+    EvolverRun run(me, *batched, o);
+    if (verify) run.set_verifier(&reference);
+    *verified = run.run().verified;
+    int differ = 0, filled = 0;
+    for (const Elite& e : me.cells()) {
+      if (!e.filled) continue;
+      ++filled;
+      const Evaluation r = reference.evaluate_one(e.params);
+      if (!(r.fitness == e.fitness && r.cell == static_cast<int>(&e - me.cells().data()))) ++differ;
+    }
+    EXPECT_GT(filled, 20);
+    return differ;
+  };
+  int64_t verified = 0, unverified = 0;
+  EXPECT_EQ(mismatches(true, &verified), 0);
+  EXPECT_GT(verified, 0);
+  EXPECT_GT(mismatches(false, &unverified), 0);
+  EXPECT_EQ(unverified, 0);
+}
+
 }  // namespace
 }  // namespace evoloco
