@@ -62,7 +62,29 @@ VerifyResult verify_commands(const std::filesystem::path& log, const CommandProd
   VerifyResult r;
   LogReader reader(log);
   std::map<int64_t, joint_command_t> pending;  // computed, waiting for the logged command
+  // Logged commands whose state is not (yet) in the log. On one machine the state and its
+  // answer come from two processes; loopback multicast is queued per sending CPU, so the
+  // logger can receive an answer just before its state.
+  struct Early {
+    joint_command_t command;
+    int64_t offset;
+  };
+  std::map<int64_t, Early> early;
   int64_t newest_answered = INT64_MIN;
+  const auto compare = [&](const joint_command_t& logged, const joint_command_t& computed,
+                           int64_t offset) {
+    ++r.compared;
+    if (auto d = compare_commands(logged, computed, options)) {
+      if (!r.first_difference) {
+        d->state_seq = logged.state_seq;
+        d->log_offset = offset;
+        r.first_difference = std::move(d);
+      }
+    } else {
+      ++r.matched;
+    }
+    newest_answered = std::max(newest_answered, logged.state_seq);
+  };
   while (auto ev = reader.next()) {
     const int size = static_cast<int>(ev->data.size());
     if (ev->channel == options.state_channel) {
@@ -72,7 +94,15 @@ VerifyResult verify_commands(const std::filesystem::path& log, const CommandProd
         continue;
       }
       ++r.states;
-      if (auto cmd = producer.command_for(state)) pending[state.seq] = std::move(*cmd);
+      if (auto cmd = producer.command_for(state)) {
+        const auto e = early.find(state.seq);
+        if (e != early.end()) {
+          compare(e->second.command, *cmd, e->second.offset);
+          early.erase(e);
+        } else {
+          pending[state.seq] = std::move(*cmd);
+        }
+      }
     } else if (ev->channel == options.command_channel) {
       joint_command_t logged;
       if (logged.decode(ev->data.data(), 0, size) != size) {
@@ -82,20 +112,13 @@ VerifyResult verify_commands(const std::filesystem::path& log, const CommandProd
       ++r.commands_logged;
       const auto it = pending.find(logged.state_seq);
       if (it == pending.end()) {
-        ++r.unexpected;
+        // A second answer to the same seq stays unexpected; a first may precede its state.
+        if (!early.emplace(logged.state_seq, Early{std::move(logged), ev->offset}).second) {
+          ++r.unexpected;
+        }
         continue;
       }
-      ++r.compared;
-      if (auto d = compare_commands(logged, it->second, options)) {
-        if (!r.first_difference) {
-          d->state_seq = logged.state_seq;
-          d->log_offset = ev->offset;
-          r.first_difference = std::move(d);
-        }
-      } else {
-        ++r.matched;
-      }
-      newest_answered = std::max(newest_answered, logged.state_seq);
+      compare(logged, it->second, ev->offset);
       pending.erase(it);
     } else if (producer.observe) {
       producer.observe(*ev);
@@ -106,6 +129,7 @@ VerifyResult verify_commands(const std::filesystem::path& log, const CommandProd
   for (const auto& [seq, _] : pending) {
     if (seq < newest_answered) ++r.missing;
   }
+  r.unexpected += static_cast<int64_t>(early.size());
   r.log_error = reader.error();
   return r;
 }

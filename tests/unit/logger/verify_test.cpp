@@ -95,6 +95,38 @@ TEST(Verify, CountsMissingAndUnexpectedCommands) {
   EXPECT_EQ(r.matched, 18);
 }
 
+// Loopback multicast queues packets per sending CPU, so the logger can receive an answer just
+// before its state: such a command is compared when its state arrives.
+TEST(Verify, ACommandLoggedJustBeforeItsStateIsStillCompared) {
+  testing::ScratchDir dir("verify");
+  LogWriterOptions o;
+  o.dir = dir.path();
+  o.name = "swapped";
+  const char* argv[] = {"verify_test"};
+  LogWriter w(o, make_run_info("verify_test", 1, argv));
+  for (int k = 0; k < 10; ++k) {
+    const robot_state_t s = testing::make_robot_state(k, 4);
+    joint_command_t c = pd_hold_command(s, kParams);
+    if (k == 4) c.tau_ff[0] += 1.0;  // differs: the early command is really compared
+    if (k == 3 || k == 4) {
+      w.write("ROBOT_COMMAND", testing::encode(c), 10 * k);
+      w.write("ROBOT_STATE", testing::encode(s), 10 * k + 5);
+    } else {
+      w.write("ROBOT_STATE", testing::encode(s), 10 * k);
+      w.write("ROBOT_COMMAND", testing::encode(c), 10 * k + 5);
+    }
+  }
+  const fs::path log = w.files().front();
+  w.flush();
+  const auto r = verify_commands(log, pd_hold_producer());
+  EXPECT_EQ(r.compared, 10) << r.summary();
+  EXPECT_EQ(r.matched, 9);
+  EXPECT_EQ(r.missing, 0);
+  EXPECT_EQ(r.unexpected, 0);
+  ASSERT_TRUE(r.first_difference);
+  EXPECT_EQ(r.first_difference->state_seq, 4);
+}
+
 TEST(Verify, ALogWithoutCommandsDoesNotPass) {
   testing::ScratchDir dir("verify");
   const fs::path log = write_log(dir.path(), 5, [](int, joint_command_t& c) { c.num_joints = -1; });
