@@ -46,16 +46,27 @@ class Rng {
   uint64_t below(uint64_t n) {
     return static_cast<uint64_t>(uniform() * static_cast<double>(n)) % n;
   }
-  // Standard normal (Box-Muller; one value per call, the pair's second value is dropped).
+  // Standard normal (Box-Muller). Both values of a pair are used: the mutation draws one
+  // normal per parameter, and log/cos/sin were as costly as the batched episodes.
   double normal() {
+    if (has_spare_) {
+      has_spare_ = false;
+      return spare_;
+    }
     const double u1 = 1.0 - uniform();  // (0, 1]
     const double u2 = uniform();
-    return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * std::numbers::pi * u2);
+    const double r = std::sqrt(-2.0 * std::log(u1));
+    const double a = 2.0 * std::numbers::pi * u2;
+    spare_ = r * std::sin(a);
+    has_spare_ = true;
+    return r * std::cos(a);
   }
 
  private:
   static uint64_t rotl(uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
   uint64_t s_[4];
+  double spare_ = 0;
+  bool has_spare_ = false;
 };
 
 }  // namespace evoloco

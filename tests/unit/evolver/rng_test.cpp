@@ -1,0 +1,43 @@
+// The evolver's random streams: fixed by (seed, generation, index), and the normals are
+// standard normal (both values of each Box-Muller pair are used).
+#include "evolver/rng.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace evoloco {
+namespace {
+
+TEST(Rng, AStreamIsFixedByItsSeedGenerationAndIndex) {
+  Rng a = Rng::stream(1, 2, 3), b = Rng::stream(1, 2, 3), c = Rng::stream(1, 2, 4);
+  int same_as_other_index = 0;
+  for (int k = 0; k < 1000; ++k) {
+    const double x = a.normal();
+    EXPECT_EQ(x, b.normal());
+    same_as_other_index += x == c.normal() ? 1 : 0;
+  }
+  EXPECT_EQ(same_as_other_index, 0);
+}
+
+TEST(Rng, NormalsHaveMeanZeroVarianceOneAndUncorrelatedPairs) {
+  Rng r = Rng::stream(7, 0, 0);
+  constexpr int kPairs = 200000;
+  double sum = 0, sum2 = 0, sum4 = 0, pair = 0;
+  for (int k = 0; k < kPairs; ++k) {
+    const double x = r.normal(), y = r.normal();
+    sum += x + y;
+    sum2 += x * x + y * y;
+    sum4 += x * x * x * x + y * y * y * y;
+    pair += x * y;
+  }
+  const double n = 2.0 * kPairs;
+  // Standard errors: mean 1/sqrt(n) = 0.0016, variance sqrt(2/n) = 0.0022, kurtosis ~0.01.
+  EXPECT_NEAR(sum / n, 0.0, 0.01);
+  EXPECT_NEAR(sum2 / n, 1.0, 0.015);
+  EXPECT_NEAR(sum4 / n, 3.0, 0.06);
+  EXPECT_NEAR(pair / kPairs, 0.0, 0.015);
+}
+
+}  // namespace
+}  // namespace evoloco
