@@ -1,6 +1,8 @@
 #include "tools/timing/timing_bench.h"
 
 #include <sched.h>
+#include <sys/utsname.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <fstream>
@@ -93,6 +95,21 @@ std::string json_number(double v) {
 }
 
 }  // namespace
+
+std::string machine_text() {
+  std::ifstream in("/proc/cpuinfo");
+  std::string line, model;
+  while (std::getline(in, line)) {
+    if (line.rfind("model name", 0) == 0) {
+      model = line.substr(line.find(':') + 2);
+      break;
+    }
+  }
+  utsname u{};
+  uname(&u);
+  return model + ", " + std::to_string(sysconf(_SC_NPROCESSORS_ONLN)) + " CPUs, Linux " +
+         u.release + " " + u.version;
+}
 
 std::string read_loadavg() {
   std::ifstream in("/proc/loadavg");
@@ -338,6 +355,7 @@ std::string results_json(const std::vector<PhaseResult>& phases, const std::stri
     return t.str();
   };
   o << "{\n  \"command\": " << json_string(command)
+    << ",\n  \"machine\": " << json_string(machine_text())
     << ",\n  \"duration_s\": " << json_number(options.duration_s)
     << ",\n  \"warmup_s\": " << json_number(options.warmup_s)
     << ",\n  \"archive\": " << json_string(options.archive) << ",\n  \"phases\": [";

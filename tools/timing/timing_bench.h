@@ -61,5 +61,7 @@ std::string results_json(const std::vector<PhaseResult>& phases, const std::stri
                          const BenchOptions& options);
 
 std::string read_loadavg();
+// CPU model, CPU count and kernel, for the record.
+std::string machine_text();
 
 }  // namespace evoloco
