@@ -18,10 +18,12 @@ void add_controller_options(po::options_description& o) {
       "add the legs' gravity torques to tau_ff")("impedance.feedforward_acceleration",
                                                  po::value<bool>()->default_value(true),
                                                  "add M(q) qdd_d to tau_ff")(
-      "impedance.feedforward_contact_forces", po::value<bool>()->default_value(false),
-      "while walking, add -J^T f of the SRBD's contact forces to tau_ff")(
-      "impedance.torque_limit_scale", po::value<double>()->default_value(1.0),
-      "fraction of the URDF effort limits used to clamp torques")(
+      "wbik.swing_from_measured_base", po::value<bool>()->default_value(false),
+      "place swing feet on their footholds from the measured trunk (not the IK's own base)")(
+      "impedance.contact_feedforward", po::value<std::string>()->default_value("horizontal"),
+      "while walking, add -J^T f of the SRBD's stance forces to tau_ff: off, horizontal (x, y "
+      "only) or full")("impedance.torque_limit_scale", po::value<double>()->default_value(1.0),
+                       "fraction of the URDF effort limits used to clamp torques")(
       "impedance.damping_kd", po::value<double>()->default_value(2.0),
       "N m s/rad, the controller's own damping command")(
       "wbik.weight_base_position", po::value<double>()->default_value(10.0), "task weight")(
@@ -95,7 +97,16 @@ ControllerParams controller_params(const Config& c, const RobotModel& robot,
   p.kd = per_joint(c, "impedance.kd", robot);
   p.gravity_compensation = c.get<bool>("impedance.gravity_compensation");
   p.feedforward_acceleration = c.get<bool>("impedance.feedforward_acceleration");
-  p.feedforward_contact_forces = c.get<bool>("impedance.feedforward_contact_forces");
+  p.swing_from_measured_base = c.get<bool>("wbik.swing_from_measured_base");
+  const std::string ff = c.get<std::string>("impedance.contact_feedforward");
+  if (ff == "off")
+    p.contact_feedforward = ControllerParams::ContactFeedforward::off;
+  else if (ff == "horizontal")
+    p.contact_feedforward = ControllerParams::ContactFeedforward::horizontal;
+  else if (ff == "full")
+    p.contact_feedforward = ControllerParams::ContactFeedforward::full;
+  else
+    c.fail("impedance.contact_feedforward", "must be off, horizontal or full");
   p.torque_limit_scale = c.get_in_range<double>("impedance.torque_limit_scale", 0.01, 10.0);
   p.damping_kd = c.get_in_range<double>("impedance.damping_kd", 0.0, 1000.0);
   p.wbik.weight_base_position = c.get_in_range<double>("wbik.weight_base_position", 0.0, 1e6);

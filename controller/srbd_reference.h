@@ -29,9 +29,10 @@ struct ReferenceSample {
   Eigen::Vector3d base_linvel_world = Eigen::Vector3d::Zero();  // trunk origin velocity
   Eigen::Vector3d base_angvel_world = Eigen::Vector3d::Zero();
   int num_feet = 0;
-  std::array<Eigen::Vector3d, kMaxFeet> foot_pos_world{};  // contact points (sphere bottoms)
-  std::array<Eigen::Vector3d, kMaxFeet> foot_vel_world{};
-  std::array<Eigen::Vector3d, kMaxFeet> foot_force_world{};
+  std::array<Eigen::Vector3d, kMaxFeet> foot_pos_world =
+      zero_per_foot();  // contact points (sphere bottoms)
+  std::array<Eigen::Vector3d, kMaxFeet> foot_vel_world = zero_per_foot();
+  std::array<Eigen::Vector3d, kMaxFeet> foot_force_world = zero_per_foot();
   std::array<bool, kMaxFeet> stance{};
   std::array<int, kMaxFeet> phase{};
   Eigen::Vector3d com_pos_world = Eigen::Vector3d::Zero();

@@ -24,6 +24,14 @@ struct SrbdParameters;  // core/robot/robot_model.h
 
 using FootForces = std::array<Eigen::Vector3d, kMaxFeet>;  // N, world frame
 
+// All zero. `std::array<Eigen::Vector3d, N> a{}` is NOT: Eigen's default constructor leaves
+// the coefficients uninitialised.
+inline std::array<Eigen::Vector3d, kMaxFeet> zero_per_foot() {
+  std::array<Eigen::Vector3d, kMaxFeet> a;
+  a.fill(Eigen::Vector3d::Zero());
+  return a;
+}
+
 // Choices of the model that are not the robot's geometry (config section [model]).
 struct SrbdOptions {
   double dt_s = 0.01;
@@ -41,8 +49,8 @@ struct SrbdModelParameters {
   double mass = 0;               // kg
   Eigen::Matrix3d inertia_body;  // kg m^2, about the COM, body axes
   int num_feet = 0;
-  std::array<Eigen::Vector3d, kMaxFeet> nominal_foot_body{};  // m, contact point rel. COM, body
-  double start_height = 0;                                    // m, COM height at the nominal stance
+  std::array<Eigen::Vector3d, kMaxFeet> nominal_foot_body = zero_per_foot();  // m, rel. COM, body
+  double start_height = 0;  // m, COM height at the nominal stance
   SrbdOptions options;
 
   // From RobotModel::srbd_parameters(): nominal feet = feet_body - com_body, start height =

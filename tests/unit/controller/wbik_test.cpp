@@ -166,7 +166,8 @@ TEST(Wbik, ContactTorquesAreMinusTheJacobianTransposeOfTheForce) {
   BasePose base = nominal_base();
   base.rot_world = rotation_exp({0.1, -0.2, 0.7});
   const Eigen::VectorXd q = robot().nominal_q();
-  std::array<Eigen::Vector3d, kMaxWbikLegs> force{};
+  std::array<Eigen::Vector3d, kMaxWbikLegs> force;
+  force.fill(Eigen::Vector3d::Zero());
   std::array<bool, kMaxWbikLegs> contact{};
   for (int i = 0; i < ik.num_legs(); ++i) {
     force[i] = Eigen::Vector3d(10.0 * i - 15, 5, 80 + i);
