@@ -11,9 +11,9 @@ void add_controller_options(po::options_description& o) {
       "control.stop_settle_s", po::value<double>()->default_value(0.5), "s, base settling on stop")(
       "control.stop_at_episode_end", po::value<bool>()->default_value(true),
       "stop a walk after one episode (the policy's evolved horizon)")(
-      "impedance.kp", po::value<std::string>()->default_value("300"),
+      "impedance.kp", po::value<std::string>()->default_value("600 300 300"),
       "N m/rad: one value, one per joint of a leg (HAA HFE KFE), or one per joint")(
-      "impedance.kd", po::value<std::string>()->default_value("8"), "N m s/rad, as kp")(
+      "impedance.kd", po::value<std::string>()->default_value("12 8 8"), "N m s/rad, as kp")(
       "impedance.gravity_compensation", po::value<bool>()->default_value(false),
       "add the legs' gravity torques to tau_ff")("impedance.feedforward_acceleration",
                                                  po::value<bool>()->default_value(true),
