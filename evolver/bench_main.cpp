@@ -19,6 +19,7 @@
 #include "evolver/batched_evaluator.h"
 #include "evolver/evolver_run.h"
 #include "evolver/make_evaluator.h"
+#include "evolver/map_elites_options.h"
 #include "evolver/rng.h"
 
 namespace {
@@ -107,33 +108,23 @@ int main(int argc, char** argv) {
         "threads", po::value<int>()->default_value(2), "(evolver key, ignored: 1 and 2 run)")(
         "out", po::value<std::string>()->default_value(""), "(evolver key, ignored)")(
         "evaluator", po::value<std::string>()->default_value(""),
-        "(evolver key, ignored: both run)")("map_elites.cells",
-                                            po::value<int>()->default_value(180), "heading cells")(
-        "map_elites.batch", po::value<int>()->default_value(256), "genomes per generation")(
-        "map_elites.sigma_iso", po::value<double>()->default_value(0.01), "Iso+LineDD")(
-        "map_elites.sigma_line", po::value<double>()->default_value(0.2), "Iso+LineDD")(
-        "map_elites.bounds", po::value<std::string>()->default_value("-1 1"), "parameter range")(
-        "map_elites.init_range", po::value<std::string>()->default_value("-0.1 0.1"),
-        "range of random solutions")("map_elites.random_fraction",
-                                     po::value<double>()->default_value(0.1), "random infill")(
-        "map_elites.fitness_offset", po::value<double>()->default_value(-10), "QD offset");
+        "(evolver key, ignored: both run)")(
+        "verify-elites", po::value<bool>()->default_value(false), "(evolver key, ignored)");
+    add_map_elites_options(cfg.options());
     add_srbd_options(cfg.options());
     if (!cfg.parse(argc, argv)) return 0;
     const SrbdSetup setup = srbd_setup(cfg);
     const SrbdWorld world(setup);
     const int P = world.runner().shape().num_params();
-    const int num_cells = cfg.get_in_range<int>("map_elites.cells", 1, 100000);
+    const MapElitesSettings mes = map_elites_settings(cfg);
+    const int num_cells = mes.num_cells;
     const int n_batched = cfg.get_in_range<int>("genomes", 1, 10000000);
     const int n_scalar = cfg.get_in_range<int>("scalar-genomes", 1, 10000000);
     const int repeat = cfg.get_in_range<int>("repeat", 1, 1000);
-    const auto init = cfg.get_numbers("map_elites.init_range", 2);
     const uint64_t seed = cfg.get<uint64_t>("seed");
 
     // Whole-episode policies: elites of a short evolution that run all steps in the scalar
     // reference.
-    MapElitesSettings mes;
-    mes.num_cells = num_cells;
-    mes.batch = cfg.get_in_range<int>("map_elites.batch", 1, 1000000);
     const size_t batch = static_cast<size_t>(mes.batch);
     MapElites me(mes, P);
     {
@@ -168,7 +159,8 @@ int main(int argc, char** argv) {
     for (int i = 0; i < n_batched; ++i) {
       Rng rng = Rng::stream(seed, 1u << 30, static_cast<uint64_t>(i));
       for (int j = 0; j < P; ++j)
-        random[static_cast<size_t>(i) * P + j] = static_cast<float>(rng.uniform(init[0], init[1]));
+        random[static_cast<size_t>(i) * P + j] =
+            static_cast<float>(rng.uniform(mes.init_lo, mes.init_hi));
     }
     const std::vector<float> whole_b = repeat_to(whole, P, n_batched);
     const std::vector<float> whole_s = repeat_to(whole, P, n_scalar);
