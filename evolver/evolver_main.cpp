@@ -101,6 +101,7 @@ int main(int argc, char** argv) {
     ro.checkpoint_interval_s = cfg.get_in_range<double>("checkpoint-interval-s", 0.0, 1e9);
     ro.resume = cfg.get<bool>("resume");
     ro.config_text = search_text(config_text);
+    ro.threads = threads;
     EvolverRun run(me, evaluator, ro);
     std::unique_ptr<BatchEvaluator> verifier;
     if (evaluator_kind == "batched" && cfg.get<bool>("verify-elites")) {

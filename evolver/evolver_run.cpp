@@ -28,6 +28,8 @@ EvolverRun::EvolverRun(MapElites& me, BatchEvaluator& evaluator, const RunOption
   if (eval_.num_params() != me_.num_params()) {
     throw std::invalid_argument("evolver: evaluator and archive disagree on the parameter count");
   }
+  if (opt_.threads < 1) throw std::invalid_argument("evolver: threads must be >= 1");
+  if (opt_.threads > 1) batch_pool_ = std::make_unique<WorkerPool>(opt_.threads - 1);
   if (opt_.resume && !opt_.checkpoint.empty()) resumed_ = load_checkpoint();
 }
 
@@ -137,7 +139,7 @@ RunCounters EvolverRun::run(const AfterBatch& after_batch, const std::function<b
     return opt_.budget_evals <= 0 && opt_.budget_s <= 0;  // no budget: nothing to do
   };
   while (!spent() && !(stop && stop())) {
-    me_.make_batch(opt_.seed, c_.generation, genomes);
+    me_.make_batch(opt_.seed, c_.generation, genomes, batch_pool_.get());
     eval_.evaluate(genomes, evals);
     if (verifier_) {
       verify_index.clear();

@@ -6,9 +6,11 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <memory>
 #include <string>
 
 #include "evolver/map_elites.h"
+#include "evolver/worker_pool.h"
 
 namespace evoloco {
 
@@ -31,6 +33,7 @@ struct RunOptions {
   double checkpoint_interval_s = 10;
   bool resume = false;      // continue from `checkpoint` when it exists
   std::string config_text;  // recorded; a resume with other settings is refused
+  int threads = 1;          // for making the batches (the evaluators have their own)
 };
 
 class EvolverRun {
@@ -57,6 +60,7 @@ class EvolverRun {
   MapElites& me_;
   BatchEvaluator& eval_;
   BatchEvaluator* verifier_ = nullptr;
+  std::unique_ptr<WorkerPool> batch_pool_;  // opt_.threads - 1 workers for make_batch
   RunOptions opt_;
   RunCounters c_;
   bool resumed_ = false;

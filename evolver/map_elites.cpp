@@ -7,6 +7,7 @@
 
 #include "core/archive/archive_file.h"
 #include "evolver/rng.h"
+#include "evolver/worker_pool.h"
 
 namespace evoloco {
 
@@ -20,7 +21,8 @@ MapElites::MapElites(const MapElitesSettings& settings, int num_params)
   }
 }
 
-void MapElites::make_batch(uint64_t seed, int64_t generation, std::vector<float>& genomes) const {
+void MapElites::make_batch(uint64_t seed, int64_t generation, std::vector<float>& genomes,
+                           WorkerPool* pool) const {
   const size_t P = num_params_;
   genomes.resize(static_cast<size_t>(s_.batch) * P);
   std::vector<int> filled;
@@ -29,12 +31,12 @@ void MapElites::make_batch(uint64_t seed, int64_t generation, std::vector<float>
   }
   const bool random =
       static_cast<double>(filled.size()) < s_.random_fraction * s_.num_cells || filled.empty();
-  for (int i = 0; i < s_.batch; ++i) {
+  const auto make = [&](int i) {
     Rng rng = Rng::stream(seed, static_cast<uint64_t>(generation), static_cast<uint64_t>(i));
     float* g = genomes.data() + i * P;
     if (random) {
       for (size_t k = 0; k < P; ++k) g[k] = static_cast<float>(rng.uniform(s_.init_lo, s_.init_hi));
-      continue;
+      return;
     }
     const auto& x = cells_[filled[rng.below(filled.size())]].params;
     const auto& y = cells_[filled[rng.below(filled.size())]].params;
@@ -43,7 +45,15 @@ void MapElites::make_batch(uint64_t seed, int64_t generation, std::vector<float>
       const double v = x[k] + s_.sigma_iso * rng.normal() + line * (y[k] - x[k]);
       g[k] = std::clamp(static_cast<float>(v), s_.lo, s_.hi);
     }
+  };
+  if (!pool || pool->workers() == 0) {
+    for (int i = 0; i < s_.batch; ++i) make(i);
+    return;
   }
+  const int parts = pool->workers() + 1;
+  pool->run([&](int part) {
+    for (int i = part; i < s_.batch; i += parts) make(i);
+  });
 }
 
 int MapElites::insert(std::span<const float> genomes, std::span<const Evaluation> evals) {

@@ -39,6 +39,8 @@ struct Elite {
   std::vector<float> params;
 };
 
+class WorkerPool;  // evolver/worker_pool.h
+
 class MapElites {
  public:
   MapElites(const MapElitesSettings& settings, int num_params);
@@ -49,7 +51,10 @@ class MapElites {
   std::vector<Elite>& mutable_cells() { return cells_; }
 
   // Fills genomes (batch x num_params) for generation g; depends only on (seed, g, archive).
-  void make_batch(uint64_t seed, int64_t generation, std::vector<float>& genomes) const;
+  // pool (may be null): the genomes are made on its threads too; each genome has its own
+  // random stream, so the batch does not depend on it.
+  void make_batch(uint64_t seed, int64_t generation, std::vector<float>& genomes,
+                  WorkerPool* pool = nullptr) const;
   // Inserts in index order; returns how many cells changed. Invalid evaluations are skipped.
   int insert(std::span<const float> genomes, std::span<const Evaluation> evals);
 

@@ -6,6 +6,8 @@
 #include <cmath>
 #include <vector>
 
+#include "evolver/worker_pool.h"
+
 namespace evoloco {
 namespace {
 
@@ -131,6 +133,28 @@ TEST(MapElites, RandomInfillThenIsoLineDdWithinBounds) {
   }
   EXPECT_TRUE(outside_init);
   EXPECT_TRUE(at_bound);
+}
+
+// The batch is the same when it is made on several threads (each genome has its own stream).
+TEST(MapElites, BatchMadeOnAPoolIsTheBatchMadeAlone) {
+  MapElitesSettings s;
+  s.num_cells = 10;
+  s.batch = 37;  // not a multiple of the thread count
+  const int P = 11;
+  MapElites me(s, P);
+  std::vector<float> parents(3 * P);
+  for (int k = 0; k < 3 * P; ++k) parents[k] = 0.01f * static_cast<float>(k % 17) - 0.05f;
+  std::vector<Evaluation> pe{eval(1, 1.0), eval(4, 1.0), eval(8, 1.0)};
+  me.insert(parents, pe);
+  for (int workers : {1, 2, 3}) {
+    WorkerPool pool(workers);
+    for (int64_t generation : {0, 1, 9}) {
+      std::vector<float> alone, pooled;
+      me.make_batch(3, generation, alone);
+      me.make_batch(3, generation, pooled, &pool);
+      EXPECT_EQ(alone, pooled) << workers << " workers, generation " << generation;
+    }
+  }
 }
 
 TEST(MapElites, ArchiveMessageRoundTrip) {
