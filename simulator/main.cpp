@@ -1,13 +1,11 @@
 // evoloco-simulator: the ODE full-body robot on LCM. Publishes ROBOT_STATE, applies
 // ROBOT_COMMAND, obeys SIM_CONTROL; real-time (default) or lockstep. See docs/simulator.md.
-#include <sched.h>
-#include <sys/mman.h>
 
 #include <csignal>
 #include <cstdio>
-#include <cstring>
 
 #include "core/config/config.h"
+#include "core/timing/realtime.h"
 #include "core/transport/lcm_bus.h"
 #include "simulator/sim_node.h"
 #include "simulator/simulator_options.h"
@@ -49,7 +47,8 @@ int main(int argc, char** argv) {
         "s, scripted push duration")("push.at", po::value<double>()->default_value(-1.0, "-1.0"),
                                      "s of simulated time of the scripted push; < 0: none")(
         "realtime.fifo_priority", po::value<int>()->default_value(0),
-        "SCHED_FIFO priority (1-99) with mlockall; 0: normal scheduling");
+        "SCHED_FIFO priority (1-99) with mlockall; 0: normal scheduling")(
+        "realtime.cpu", po::value<int>()->default_value(-1), "pin to this CPU; -1: any");
     if (!cfg.parse(argc, argv)) return 0;
 
     NodeOptions node;
@@ -76,6 +75,7 @@ int main(int argc, char** argv) {
     node.push_duration_s = cfg.get_in_range<double>("push.duration", 0.0, 1e6);
     node.push_at_s = cfg.get<double>("push.at");
     const int priority = cfg.get_in_range<int>("realtime.fifo_priority", 0, 99);
+    const int cpu = cfg.get_in_range<int>("realtime.cpu", -1, 4095);
 
     const SimulatorParams params = simulator_params(cfg);
     Simulator sim(load_robot(cfg), params);
@@ -84,13 +84,10 @@ int main(int argc, char** argv) {
     }
     LcmBus bus(bus_options(cfg));
 
-    if (priority > 0) {
-      sched_param sp{};
-      sp.sched_priority = priority;
-      if (sched_setscheduler(0, SCHED_FIFO, &sp) != 0 || mlockall(MCL_CURRENT | MCL_FUTURE) != 0) {
-        std::fprintf(stderr, "evoloco-simulator: warning: SCHED_FIFO %d / mlockall: %s\n", priority,
-                     std::strerror(errno));
-      }
+    if (priority > 0 || cpu >= 0) {
+      const RealtimeReport rt =
+          apply_realtime({.fifo_priority = priority, .lock_memory = priority > 0, .cpu = cpu});
+      std::fprintf(stderr, "evoloco-simulator: real-time settings: %s\n", rt.summary().c_str());
     }
     struct sigaction sa {};
     sa.sa_handler = on_signal;
