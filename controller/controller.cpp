@@ -374,18 +374,6 @@ void Controller::walk_tick(const robot_state_t& s) {
     t.foot_pos_world[i] =
         ref.foot_pos_world[i] + Eigen::Vector3d(0, 0, robot_.legs()[i].foot_radius);
     foot_vel[i] = ref.foot_vel_world[i];
-    if (params_.swing_from_measured_base && !ref.stance[i]) {
-      // The IK places feet from its own base (the reference's); where the real trunk is off
-      // (yaw above all), a swing foot would land off its foothold by as much, and nothing
-      // undoes that error later. Re-express the target so that it lands right from the
-      // measured trunk.
-      // Horizontal part only (yaw and x, y): height and tilt errors are the springs' business.
-      const Eigen::Matrix3d R = rz(yaw_of(ik_base_.rot_world) - yaw_of(b.rot_world));
-      Eigen::Vector3d p = ik_base_.pos_world + R * (t.foot_pos_world[i] - b.pos_world);
-      p.z() = t.foot_pos_world[i].z();
-      t.foot_pos_world[i] = p;
-      foot_vel[i] = R * foot_vel[i];
-    }
   }
   track(t, ref.base_linvel_world, ref.base_angvel_world, foot_vel);
   if (params_.contact_feedforward != ControllerParams::ContactFeedforward::off) {

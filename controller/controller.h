@@ -33,7 +33,6 @@ struct ControllerParams {
   bool feedforward_acceleration = true;  // M(q) qdd_d in tau_ff
   // While walking, -J^T f of the SRBD's contact forces in tau_ff: the legs push the ground as
   // the reference does instead of waiting for a tracking error to build up.
-  bool swing_from_measured_base = false;  // swing-foot targets relative to the measured trunk
   enum class ContactFeedforward { off, horizontal, full };
   ContactFeedforward contact_feedforward = ContactFeedforward::horizontal;
   double torque_limit_scale = 1.0;

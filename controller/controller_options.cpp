@@ -18,8 +18,6 @@ void add_controller_options(po::options_description& o) {
       "add the legs' gravity torques to tau_ff")("impedance.feedforward_acceleration",
                                                  po::value<bool>()->default_value(true),
                                                  "add M(q) qdd_d to tau_ff")(
-      "wbik.swing_from_measured_base", po::value<bool>()->default_value(false),
-      "place swing feet on their footholds from the measured trunk (not the IK's own base)")(
       "impedance.contact_feedforward", po::value<std::string>()->default_value("horizontal"),
       "while walking, add -J^T f of the SRBD's stance forces to tau_ff: off, horizontal (x, y "
       "only) or full")("impedance.torque_limit_scale", po::value<double>()->default_value(1.0),
@@ -97,7 +95,6 @@ ControllerParams controller_params(const Config& c, const RobotModel& robot,
   p.kd = per_joint(c, "impedance.kd", robot);
   p.gravity_compensation = c.get<bool>("impedance.gravity_compensation");
   p.feedforward_acceleration = c.get<bool>("impedance.feedforward_acceleration");
-  p.swing_from_measured_base = c.get<bool>("wbik.swing_from_measured_base");
   const std::string ff = c.get<std::string>("impedance.contact_feedforward");
   if (ff == "off")
     p.contact_feedforward = ControllerParams::ContactFeedforward::off;

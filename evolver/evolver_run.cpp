@@ -144,10 +144,7 @@ RunCounters EvolverRun::run(const AfterBatch& after_batch, const std::function<b
     if (verifier_) {
       verify_index.clear();
       for (size_t i = 0; i < evals.size(); ++i) {
-        const Evaluation& e = evals[i];
-        if (!e.valid) continue;
-        const Elite& cell = me_.cells()[static_cast<size_t>(e.cell)];
-        if (!cell.filled || e.fitness > cell.fitness) verify_index.push_back(i);
+        if (me_.improves(evals[i])) verify_index.push_back(i);
       }
       if (!verify_index.empty()) {
         verify_genomes.resize(verify_index.size() * P);

@@ -56,15 +56,20 @@ void MapElites::make_batch(uint64_t seed, int64_t generation, std::vector<float>
   });
 }
 
+bool MapElites::improves(const Evaluation& e) const {
+  if (!e.valid || !std::isfinite(e.fitness)) return false;
+  if (e.cell < 0 || e.cell >= s_.num_cells) return false;
+  const Elite& c = cells_[e.cell];
+  return !c.filled || e.fitness > c.fitness;
+}
+
 int MapElites::insert(std::span<const float> genomes, std::span<const Evaluation> evals) {
   const size_t P = num_params_;
   int changed = 0;
   for (size_t i = 0; i < evals.size(); ++i) {
     const Evaluation& e = evals[i];
-    if (!e.valid || !std::isfinite(e.fitness)) continue;
-    if (e.cell < 0 || e.cell >= s_.num_cells) continue;
+    if (!improves(e)) continue;
     Elite& c = cells_[e.cell];
-    if (c.filled && !(e.fitness > c.fitness)) continue;
     c.filled = true;
     c.fitness = e.fitness;
     c.heading = e.heading;

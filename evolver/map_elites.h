@@ -55,6 +55,9 @@ class MapElites {
   // random stream, so the batch does not depend on it.
   void make_batch(uint64_t seed, int64_t generation, std::vector<float>& genomes,
                   WorkerPool* pool = nullptr) const;
+  // True when insert() would put this evaluation into the archive as it is now: valid, finite,
+  // in range, and its cell empty or strictly worse.
+  bool improves(const Evaluation& e) const;
   // Inserts in index order; returns how many cells changed. Invalid evaluations are skipped.
   int insert(std::span<const float> genomes, std::span<const Evaluation> evals);
 
