@@ -4,6 +4,8 @@ find_package(Threads REQUIRED)
 
 # LCM 1.3.1 ships no CMake config; its .pc needs glib's headers (libglib2.0-dev).
 pkg_check_modules(LCM REQUIRED IMPORTED_TARGET lcm)
+# libsodium 1.0.18: crypto_auth (HMAC-SHA-512-256) for authenticated commands.
+pkg_check_modules(SODIUM REQUIRED IMPORTED_TARGET libsodium)
 # ODE 0.16 (Debian: double precision).
 pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)
 

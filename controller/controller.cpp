@@ -143,6 +143,10 @@ bool Controller::request(const policy_select_t& r) {
         status_.fault_text = "walk refused: no archive loaded";
         return false;
       }
+      if (r.by_heading && !std::isfinite(r.heading_rad)) {
+        status_.fault_text = "walk refused: the heading is not a finite number";
+        return false;
+      }
       const int cell = r.by_heading ? cell_for_heading(r.heading_rad) : r.cell;
       if (cell < 0 || cell >= archive_->num_cells || !archive_->cells[cell].filled) {
         status_.fault_text = "walk refused: cell " + std::to_string(cell) + " is not filled";

@@ -111,9 +111,9 @@ class Controller {
   std::unique_ptr<SrbdWorld> world_;
   std::unique_ptr<SrbdReference> reference_;
 
-  joint_command_t command_;
-  srbd_reference_t reference_msg_;
-  controller_status_t status_;
+  joint_command_t command_{};  // {}: LCM types do not initialise their fields
+  srbd_reference_t reference_msg_{};
+  controller_status_t status_{};
   int64_t command_seq_ = 0;
   double mode_time_s_ = 0;            // time in the current mode
   std::optional<int> pending_walk_;   // walk requested while stopping/standing up

@@ -1,6 +1,7 @@
 #include "controller/controller_node.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <sstream>
 
@@ -16,11 +17,10 @@ constexpr size_t kWindow = 1000;  // ticks per timing window
 ControllerNode::ControllerNode(Controller& controller, LcmBus& bus,
                                const ControllerNodeOptions& options)
     : controller_(controller), bus_(bus), options_(options) {
-  buffer_.resize(1 << 16);
   period_us_.assign(kWindow, 0);
   compute_us_.assign(kWindow, 0);
-  subs_.push_back(
-      bus_.subscribe_raw("ROBOT_STATE", [this](const lcm::ReceiveBuffer& rb) { on_state(rb); }));
+  subs_.push_back(bus_.subscribe<robot_state_t>(
+      "ROBOT_STATE", [this](const robot_state_t& m, int64_t) { on_state(m); }));
   subs_.back().set_queue_capacity(5);  // only the newest state matters
   subs_.push_back(bus_.subscribe<policy_select_t>(
       "POLICY_SELECT", [this](const policy_select_t& m, int64_t) { on_select(m); }));
@@ -29,12 +29,47 @@ ControllerNode::ControllerNode(Controller& controller, LcmBus& bus,
   subs_.back().set_queue_capacity(2);
 }
 
-void ControllerNode::on_state(const lcm::ReceiveBuffer& rb) {
-  if (state_.decode(rb.data, 0, rb.data_size) < 0) {
-    std::fprintf(stderr, "evoloco-controller: undecodable ROBOT_STATE (%u bytes) dropped\n",
-                 rb.data_size);
+namespace {
+bool finite_values(const robot_state_t& s) {
+  for (const auto* v : {&s.q, &s.qd, &s.tau}) {
+    for (const double x : *v) {
+      if (!std::isfinite(x)) return false;
+    }
+  }
+  for (const double* a : {s.base_pos_world, s.base_linvel_world, s.base_angvel_body}) {
+    for (int i = 0; i < 3; ++i) {
+      if (!std::isfinite(a[i])) return false;
+    }
+  }
+  for (const double x : s.base_quat_world) {
+    if (!std::isfinite(x)) return false;
+  }
+  return true;
+}
+// States behind the newest one in a row after which the robot is taken to have restarted.
+constexpr int kRestartAfterStatesBehind = 50;
+}  // namespace
+
+void ControllerNode::on_state(const robot_state_t& msg) {
+  if (!finite_values(msg)) {
+    ++states_nonfinite_;
     return;
   }
+  // A state older than the newest is a replay or a reordered datagram; a re-sent one (same seq,
+  // lockstep) is answered again. A robot that restarted counts from 0: after a run of older
+  // states and no newer one, follow it.
+  if (have_state_ && msg.seq < state_.seq) {
+    if (++states_behind_ < kRestartAfterStatesBehind) {
+      ++states_out_of_order_;
+      return;
+    }
+    std::fprintf(stderr, "evoloco-controller: robot state seq went back from %lld to %lld for %d "
+                 "states: the robot restarted, following it\n",
+                 static_cast<long long>(state_.seq), static_cast<long long>(msg.seq),
+                 kRestartAfterStatesBehind);
+  }
+  states_behind_ = 0;
+  state_ = msg;  // same sizes every time: the vectors keep their storage
   have_state_ = fresh_state_ = true;
   state_recv_ns_ = monotonic_ns();
   if (first_state_ns_ < 0) first_state_ns_ = state_recv_ns_;
@@ -61,10 +96,7 @@ void ControllerNode::on_archive(const lcm::ReceiveBuffer& rb) {
 
 template <class Msg>
 void ControllerNode::publish(const char* channel, const Msg& msg) {
-  const int size = msg.getEncodedSize();
-  if (static_cast<size_t>(size) > buffer_.size()) buffer_.resize(size);  // first big one only
-  msg.encode(buffer_.data(), 0, size);
-  bus_.publish_raw(channel, buffer_.data(), size);
+  bus_.publish(channel, msg);  // signs ROBOT_COMMAND when the bus has a key
 }
 
 void ControllerNode::record_timing(int64_t period_ns, int64_t compute_ns) {
@@ -101,7 +133,21 @@ void ControllerNode::publish_status(int64_t now_us) {
   s.ticks = ticks_;
   s.overruns = overruns_;
   s.state_age_ms = state_age_ms_;
+  s.dropped_undecodable = bus_.decode_errors();
+  s.dropped_auth = bus_.auth_errors();
+  s.dropped_invalid = states_nonfinite_ + states_out_of_order_;
+  s.drop_text = drop_text();
   publish("CONTROLLER_STATUS", s);
+}
+
+std::string ControllerNode::drop_text() const {
+  std::string text = bus_.drop_text();
+  if (states_nonfinite_ || states_out_of_order_) {
+    if (!text.empty()) text += "; ";
+    text += "ROBOT_STATE (decoded) nonfinite " + std::to_string(states_nonfinite_) +
+            ", behind the newest " + std::to_string(states_out_of_order_);
+  }
+  return text;
 }
 
 int ControllerNode::run(const volatile std::sig_atomic_t& stop) {

@@ -51,9 +51,12 @@ class ControllerNode {
   ControllerNode(Controller& controller, LcmBus& bus, const ControllerNodeOptions& options);
   int run(const volatile std::sig_atomic_t& stop);
   const TickTimes& tick_times() const { return times_; }
+  /// What was dropped before a tick saw it: the bus's counts per channel and kind, and decoded
+  /// states refused here (a non-finite value, or older than the newest).
+  std::string drop_text() const;
 
  private:
-  void on_state(const lcm::ReceiveBuffer& rb);
+  void on_state(const robot_state_t& msg);
   void on_select(const policy_select_t& msg);
   void on_archive(const lcm::ReceiveBuffer& rb);
   void publish_command();
@@ -66,12 +69,11 @@ class ControllerNode {
   LcmBus& bus_;
   const ControllerNodeOptions options_;
   std::vector<LcmBus::Subscription> subs_;
-  robot_state_t state_;      // newest state (decoded in place)
-  joint_command_t command_;  // the command as sent
+  robot_state_t state_{};    // newest state
+  joint_command_t command_{};  // the command as sent
   bool have_state_ = false;
   bool fresh_state_ = false;     // a state arrived since the last tick
   int64_t state_recv_ns_ = 0;    // CLOCK_MONOTONIC when it arrived
-  std::vector<uint8_t> buffer_;  // encode buffer, sized once
   int8_t last_mode_ = -1;
   int64_t last_status_ns_ = 0;
   int64_t ticks_ = 0;
@@ -81,6 +83,9 @@ class ControllerNode {
   int64_t overruns_ = 0;
   double state_age_ms_ = 0;
   int64_t first_state_ns_ = -1;  // CLOCK_MONOTONIC of the first state
+  int64_t states_nonfinite_ = 0;
+  int64_t states_out_of_order_ = 0;
+  int states_behind_ = 0;  // older states in a row
   TickTimes times_;
 };
 

@@ -96,6 +96,9 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "evoloco-controller: stopped (%ld ticks, %ld overruns)\n",
                  static_cast<long>(controller.status().ticks),
                  static_cast<long>(controller.status().overruns));
+    const std::string drops = n.drop_text();
+    std::fprintf(stderr, "evoloco-controller: messages dropped undecoded or unauthenticated: %s\n",
+                 drops.empty() ? "none" : drops.c_str());
     std::fprintf(stderr, "evoloco-controller: timing after %.1f s warm-up: %s\n",
                  node.timing_warmup_s, n.tick_times().summary().c_str());
     if (!report_file.empty()) {

@@ -10,10 +10,13 @@ target_compile_definitions(core PRIVATE EVOLOCO_SOURCE_DIR="${PROJECT_SOURCE_DIR
 target_link_libraries(core
   PUBLIC lcmtypes PkgConfig::LCM Eigen3::Eigen Boost::program_options evoloco::kdl
          urdfdom::urdfdom_model Threads::Threads
-  PRIVATE ${CONSOLE_BRIDGE_LIB})
+  PRIVATE ${CONSOLE_BRIDGE_LIB} PkgConfig::SODIUM)
 
 add_executable(evoloco-robot-model robot/robot_model_main.cpp)
 target_link_libraries(evoloco-robot-model PRIVATE core)
 
 add_executable(evoloco-lcm-sample transport/lcm_sample_main.cpp)
 target_link_libraries(evoloco-lcm-sample PRIVATE core)
+
+add_executable(evoloco-keygen security/keygen_main.cpp)
+target_link_libraries(evoloco-keygen PRIVATE core)

@@ -14,11 +14,22 @@ add_custom_command(
   COMMAND ${LCM_GEN} --cpp --cpp-hpath ${LCM_CPP_DIR} ${LCM_FILES}
   DEPENDS ${LCM_FILES}
   COMMENT "lcm-gen: C++ headers for the evoloco LCM types")
-add_custom_target(lcmtypes_cpp DEPENDS ${LCM_HEADERS})
+# Bounds checks for untrusted bytes, one walk per type, from the same .lcm files
+# (core/transport/message_codec.h runs them before lcm-gen's decoder).
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+set(LCM_WIRE_CHECKS ${LCM_CPP_DIR}/evoloco/wire_checks.hpp)
+add_custom_command(
+  OUTPUT ${LCM_WIRE_CHECKS}
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/gen_wire_checks.py ${LCM_WIRE_CHECKS}
+          ${LCM_FILES}
+  DEPENDS ${LCM_FILES} ${CMAKE_CURRENT_SOURCE_DIR}/gen_wire_checks.py ${LCM_HEADERS}
+  COMMENT "gen_wire_checks.py: bounds checks for the evoloco LCM types")
+add_custom_target(lcmtypes_cpp DEPENDS ${LCM_HEADERS} ${LCM_WIRE_CHECKS})
 
 add_library(lcmtypes INTERFACE)
 add_dependencies(lcmtypes lcmtypes_cpp)
 target_include_directories(lcmtypes SYSTEM INTERFACE ${LCM_CPP_DIR})
+target_include_directories(lcmtypes INTERFACE ${PROJECT_SOURCE_DIR})
 target_link_libraries(lcmtypes INTERFACE PkgConfig::LCM)
 
 if(Java_JAVAC_EXECUTABLE AND Java_JAR_EXECUTABLE AND LCM_JAR)

@@ -1,5 +1,7 @@
 #include "logger/log_summary.h"
 
+#include "core/transport/message_codec.h"
+
 #include "logger/log_reader.h"
 #include "logger/run_info.h"
 
@@ -14,7 +16,7 @@ void add_file(const std::filesystem::path& log, LogSummary& s) {
     s.channels.add(ev->channel, ev->data, ev->timestamp_us);
     if (!s.run_info && ev->channel == kRunInfoChannel) {
       run_info_t info;
-      if (info.decode(ev->data.data(), 0, static_cast<int>(ev->data.size())) >= 0) {
+      if (evoloco::decode_message(ev->data.data(), ev->data.size(), info) == evoloco::DecodeStatus::kOk) {
         s.run_info = std::move(info);
       }
     }

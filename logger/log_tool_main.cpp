@@ -17,6 +17,8 @@
 #include <vector>
 
 #include "controller/controller_options.h"
+
+#include "core/transport/message_codec.h"
 #include "core/archive/archive_file.h"
 #include "core/config/config.h"
 #include "core/robot/robot_model.h"
@@ -206,7 +208,7 @@ int cmd_verify(int argc, const char* const* argv) {
       while (const auto e = reader.next()) {
         if (e->channel != command_channel) continue;
         evoloco::joint_command_t c;
-        if (c.decode(e->data.data(), 0, static_cast<int>(e->data.size())) >= 0) {
+        if (evoloco::decode_message(e->data.data(), e->data.size(), c) == evoloco::DecodeStatus::kOk) {
           ++(*answers)[c.state_seq];
         }
       }
@@ -221,7 +223,7 @@ int cmd_verify(int argc, const char* const* argv) {
     producer.observe = [&](const evoloco::LogEventView& e) {
       if (e.channel == "POLICY_SELECT") {
         evoloco::policy_select_t m;
-        if (m.decode(e.data.data(), 0, static_cast<int>(e.data.size())) >= 0)
+        if (evoloco::decode_message(e.data.data(), e.data.size(), m) == evoloco::DecodeStatus::kOk)
           controller->request(m);
       } else if (e.channel == "EVOLOCO_ARCHIVE") {
         try {

@@ -1,5 +1,7 @@
 #include "logger/message_types.h"
 
+#include "core/transport/message_codec.h"
+
 #include <evoloco/archive_cell_t.hpp>
 #include <evoloco/archive_t.hpp>
 #include <evoloco/controller_status_t.hpp>
@@ -79,8 +81,7 @@ class RowBuilder {
 // boolean fields are int8_t in the generated C++; these print them as 0/1 like the rest.
 template <class Msg>
 bool decode_exact(std::span<const uint8_t> payload, Msg& msg) {
-  const int n = msg.decode(payload.data(), 0, static_cast<int>(payload.size()));
-  return n >= 0 && static_cast<size_t>(n) == payload.size();
+  return decode_message(payload.data(), payload.size(), msg) == DecodeStatus::kOk;
 }
 
 void flatten_fields(const robot_state_t& m, RowBuilder& r) {

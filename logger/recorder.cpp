@@ -1,5 +1,7 @@
 #include "logger/recorder.h"
 
+#include "core/transport/message_codec.h"
+
 #include <evoloco/archive_t.hpp>
 
 #include <chrono>
@@ -95,7 +97,7 @@ void Recorder::write_one(const MessageRing::Message& m) {
   const MessageType* t = find_message_type(m.data);
   if (t && t->fingerprint == archive_t::getHash()) {
     archive_t archive;
-    if (archive.decode(m.data.data(), 0, static_cast<int>(m.data.size())) >= 0 &&
+    if (evoloco::decode_message(m.data.data(), m.data.size(), archive) == evoloco::DecodeStatus::kOk &&
         archive.archive_id != archive_id_) {
       archive_id_ = archive.archive_id;
       set_entry(run_info_, "archive_id", archive_id_);
@@ -106,7 +108,7 @@ void Recorder::write_one(const MessageRing::Message& m) {
   // in ours, so every later file of a rotated set names them too.
   if (t && t->fingerprint == run_info_t::getHash()) {
     run_info_t other;
-    if (other.decode(m.data.data(), 0, static_cast<int>(m.data.size())) >= 0 &&
+    if (evoloco::decode_message(m.data.data(), m.data.size(), other) == evoloco::DecodeStatus::kOk &&
         merge_process_run_info(run_info_, other)) {
       writer_.update_run_info(run_info_);
     }

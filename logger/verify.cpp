@@ -1,5 +1,7 @@
 #include "logger/verify.h"
 
+#include "core/transport/message_codec.h"
+
 #include <cmath>
 #include <cstring>
 #include <map>
@@ -86,10 +88,9 @@ VerifyResult verify_commands(const std::filesystem::path& log, const CommandProd
     newest_answered = std::max(newest_answered, logged.state_seq);
   };
   while (auto ev = reader.next()) {
-    const int size = static_cast<int>(ev->data.size());
     if (ev->channel == options.state_channel) {
       robot_state_t state;
-      if (state.decode(ev->data.data(), 0, size) != size) {
+      if (decode_message(ev->data.data(), ev->data.size(), state) != DecodeStatus::kOk) {
         ++r.undecodable;
         continue;
       }
@@ -105,7 +106,7 @@ VerifyResult verify_commands(const std::filesystem::path& log, const CommandProd
       }
     } else if (ev->channel == options.command_channel) {
       joint_command_t logged;
-      if (logged.decode(ev->data.data(), 0, size) != size) {
+      if (decode_message(ev->data.data(), ev->data.size(), logged) != DecodeStatus::kOk) {
         ++r.undecodable;
         continue;
       }

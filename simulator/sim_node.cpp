@@ -42,7 +42,22 @@ void SimNode::on_command(const joint_command_t& cmd) {
   if (cmd.state_seq == awaited_seq_) answered_ = true;
 }
 
+namespace {
+bool finite_control(const sim_control_t& m) {
+  bool ok = std::isfinite(m.push_duration_s);
+  for (const double x : m.push_force_world) ok = ok && std::isfinite(x);
+  for (const double x : m.base_pos_world) ok = ok && std::isfinite(x);
+  for (const double x : m.base_quat_world) ok = ok && std::isfinite(x);
+  for (const double x : m.q) ok = ok && std::isfinite(x);
+  return ok;
+}
+}  // namespace
+
 void SimNode::on_control(const sim_control_t& msg) {
+  if (!finite_control(msg)) {
+    ++controls_nonfinite_;
+    return;
+  }
   switch (msg.command) {
     case sim_control_t::COMMAND_RESET: {
       const int n = sim_.robot().num_joints();
@@ -90,6 +105,19 @@ void SimNode::on_control(const sim_control_t& msg) {
 
 void SimNode::publish_state() {
   robot_state_t& s = sim_.mutable_state();
+  // Commands dropped before they reached the simulator: by the decode path and by the
+  // authentication checks on the bus.
+  const ChannelCounts c = bus_.counts("ROBOT_COMMAND");
+  s.rejected_undecodable = static_cast<int32_t>(c.decode.dropped());
+  s.rejected_unauthenticated = static_cast<int32_t>(c.unauthenticated);
+  s.rejected_bad_mac = static_cast<int32_t>(c.bad_mac);
+  s.rejected_replayed = static_cast<int32_t>(c.replayed);
+  if (c.dropped() > reported_drops_) {
+    reported_drops_ = c.dropped();
+    s.reject_text = bus_.last_auth_refusal().empty() || c.auth_dropped() == 0
+                        ? "ROBOT_COMMAND dropped undecoded: " + c.decode.text()
+                        : bus_.last_auth_refusal();
+  }
   if (paused_) {
     s.flags |= robot_state_t::FLAG_PAUSED;
   } else {
@@ -139,6 +167,13 @@ void SimNode::report(const char* when) const {
                static_cast<long long>(accepted_), s.rejected_stale, s.rejected_out_of_order,
                s.rejected_nonfinite, s.rejected_size, s.rejected_gains,
                sim_.watchdog_tripped() ? "tripped" : "ok", sim_.fallen() ? ", FALLEN" : "");
+  std::string drops = bus_.drop_text();
+  if (controls_nonfinite_ > 0) {
+    drops += (drops.empty() ? "" : "; ") + std::string("SIM_CONTROL (decoded) nonfinite ") +
+             std::to_string(controls_nonfinite_);
+  }
+  std::fprintf(stderr, "%s: %s: messages dropped before the simulator saw them: %s\n", kProgram,
+               when, drops.empty() ? "none" : drops.c_str());
 }
 
 int SimNode::run(const volatile std::sig_atomic_t& stop) {

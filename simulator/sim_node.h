@@ -65,6 +65,8 @@ class SimNode {
   bool answered_ = false;
   int64_t commands_ = 0;
   int64_t accepted_ = 0;
+  int64_t reported_drops_ = 0;  // bus drops already named in reject_text
+  int64_t controls_nonfinite_ = 0;  // SIM_CONTROL refused for a NaN or Inf value
   int64_t published_ = 0;
   // Real-time figures.
   int64_t start_wall_ns_ = 0;

@@ -1,5 +1,7 @@
 #include "core/archive/archive_file.h"
 
+#include "core/transport/message_codec.h"
+
 #include <cstdio>
 #include <cstring>
 #include <fstream>
@@ -23,45 +25,6 @@ struct Fnv {
     bytes(s.data(), s.size());
   }
 };
-// Walks the LCM layout of archive_t and checks every count against the bytes left, so a
-// corrupt count is an error and never a huge allocation inside the generated decoder.
-// Returns "" when the layout fits, else what is wrong.
-std::string check_layout(const uint8_t* b, size_t size) {
-  size_t at = 8;  // fingerprint
-  auto need = [&](size_t n) { return at + n <= size; };
-  auto i32 = [&](int32_t& v) {
-    if (!need(4)) return false;
-    v = static_cast<int32_t>((uint32_t{b[at]} << 24) | (uint32_t{b[at + 1]} << 16) |
-                             (uint32_t{b[at + 2]} << 8) | uint32_t{b[at + 3]});
-    at += 4;
-    return true;
-  };
-  auto skip = [&](size_t n) {
-    if (!need(n)) return false;
-    at += n;
-    return true;
-  };
-  auto str = [&] {
-    int32_t len = 0;
-    return i32(len) && len >= 1 && skip(static_cast<size_t>(len));
-  };
-  int32_t n = 0;
-  if (!skip(16) || !str() || !str() || !str() || !skip(12) || !str() || !skip(32) || !str()) {
-    return "truncated or corrupt header";
-  }
-  if (!i32(n) || n < 0) return "corrupt cell count";
-  if (static_cast<size_t>(n) > (size - at) / 45) return "cell count beyond the file size";
-  for (int32_t i = 0; i < n; ++i) {
-    int32_t p = 0;
-    if (!skip(41) || !i32(p) || p < 0) return "truncated or corrupt cell " + std::to_string(i);
-    if (static_cast<size_t>(p) > (size - at) / 4) {
-      return "cell " + std::to_string(i) + " parameter count beyond the file size";
-    }
-    at += static_cast<size_t>(p) * 4;
-  }
-  return "";
-}
-
 }  // namespace
 
 std::string compute_archive_id(const archive_t& a) {
@@ -110,33 +73,27 @@ archive_t decode_archive(const void* data, size_t size, const std::string& sourc
     throw ArchiveError(where + "truncated (" + std::to_string(size) +
                        " bytes, not even an LCM fingerprint)");
   }
-  // The LCM fingerprint is the first 8 bytes, big-endian.
-  const auto* b = static_cast<const uint8_t*>(data);
-  uint64_t fp = 0;
-  for (int i = 0; i < 8; ++i) fp = (fp << 8) | b[i];
-  if (fp != static_cast<uint64_t>(archive_t::getHash())) {
-    throw ArchiveError(where + "not an evoloco archive_t (foreign LCM fingerprint)");
-  }
-  if (const std::string bad = check_layout(b, size); !bad.empty()) {
-    throw ArchiveError(where + "truncated or corrupt (" + bad + ")");
-  }
   archive_t a;
-  int used = -1;
-  try {
-    used = a.decode(data, 0, static_cast<int>(size));
-  } catch (const std::exception&) {  // e.g. a corrupt string length
-    used = -1;
+  std::string detail;
+  switch (decode_message(data, size, a, &detail)) {
+    case DecodeStatus::kOk:
+      break;
+    case DecodeStatus::kForeignFingerprint:
+      throw ArchiveError(where + "not an evoloco archive_t (foreign LCM fingerprint)");
+    case DecodeStatus::kTrailingBytes:
+      throw ArchiveError(where + "corrupt (" + detail + ")");
+    case DecodeStatus::kTruncated:
+    case DecodeStatus::kBadLength:
+      throw ArchiveError(where + "truncated or corrupt (" + detail + ")");
   }
-  if (used < 0) throw ArchiveError(where + "truncated or corrupt (LCM decoding failed)");
-  if (static_cast<size_t>(used) != size) {
-    throw ArchiveError(where + "corrupt (" + std::to_string(size - used) +
-                       " trailing bytes after the archive)");
-  }
-  const int P = a.num_hidden * (a.num_inputs + 1) + a.num_outputs * (a.num_hidden + 1);
-  if (a.num_inputs <= 0 || a.num_hidden <= 0 || a.num_outputs <= 0) {
+  constexpr int kMaxLayer = 4096;  // neurons per layer: far above any evoloco policy
+  if (a.num_inputs <= 0 || a.num_hidden <= 0 || a.num_outputs <= 0 || a.num_inputs > kMaxLayer ||
+      a.num_hidden > kMaxLayer || a.num_outputs > kMaxLayer) {
     throw ArchiveError(where + "corrupt (network shape " + std::to_string(a.num_inputs) + "-" +
                        std::to_string(a.num_hidden) + "-" + std::to_string(a.num_outputs) + ")");
   }
+  const int64_t P = int64_t{a.num_hidden} * (a.num_inputs + 1) +
+                    int64_t{a.num_outputs} * (a.num_hidden + 1);
   for (int i = 0; i < a.num_cells; ++i) {
     const auto& c = a.cells[i];
     if (c.filled && c.num_params != P) {

@@ -98,7 +98,14 @@ joint_command_t RobotChecker::good_command() {
 }
 
 void RobotChecker::send(const joint_command_t& cmd) {
-  bus_.publish("ROBOT_COMMAND", cmd);
+  if (bus_.authenticated()) {
+    Wire w{bus_.encode_for("ROBOT_COMMAND", cmd), cmd.seq};
+    bus_.publish_raw("ROBOT_COMMAND", w.bytes.data(), w.bytes.size());
+    if (sent_.size() >= 64) sent_.erase(sent_.begin());
+    sent_.push_back(std::move(w));
+  } else {
+    bus_.publish("ROBOT_COMMAND", cmd);
+  }
   last_send_us_ = checker_monotonic_us();
 }
 
@@ -138,9 +145,14 @@ CheckResult RobotChecker::check_startup() {
   const int64_t t0 = checker_monotonic_us();
   pump(o_.startup_timeout_s, nullptr, [](const Received&) { return true; });
   if (!have_state_) {
+    const ChannelCounts c = bus_.counts("ROBOT_STATE");
+    std::string why;
+    if (c.unauthenticated > 0) why = ": states arrive without a MAC (the robot has no key)";
+    if (c.bad_mac > 0) why = ": states arrive with a MAC that does not verify (another key?)";
+    if (c.decode.dropped() > 0) why = ": states arrive but do not decode (" + c.decode.text() + ")";
     return {"state received", false,
-            fmt("no ROBOT_STATE on %s within %.1f s", bus_.channel("ROBOT_STATE").c_str(),
-                o_.startup_timeout_s)};
+            fmt("no ROBOT_STATE on %s within %.1f s%s", bus_.channel("ROBOT_STATE").c_str(),
+                o_.startup_timeout_s, why.c_str())};
   }
   pump(0.1, nullptr);  // a few more states for the form check
   return {"state received", true,
@@ -350,7 +362,8 @@ CheckResult RobotChecker::check_clamp() {
 }
 
 CheckResult RobotChecker::check_rejection(const std::string& name, int32_t robot_state_t::*counter,
-                                          const std::function<void(joint_command_t&)>& spoil) {
+                                          const std::function<void(joint_command_t&)>& spoil,
+                                          const WireMaker& wire) {
   const Maker good = [this] { return good_command(); };
   pump(0.1, good);
   last_good_seq_ = seq_;
@@ -359,7 +372,14 @@ CheckResult RobotChecker::check_rejection(const std::string& name, int32_t robot
   for (double& t : bad.tau_ff) t += kSpoilTau;
   spoil(bad);
   const size_t i_bad = states_.size();
-  send(bad);
+  if (wire) {
+    const Wire w = wire(bad);
+    bad.seq = w.seq;
+    bus_.publish_raw("ROBOT_COMMAND", w.bytes.data(), w.bytes.size());
+    last_send_us_ = checker_monotonic_us();
+  } else {
+    send(bad);
+  }
   const auto counted = [&](const Received& r) { return r.state.*counter > before; };
   // Quiet for half the watchdog time: the flag of the rejection must show before a good command
   // clears it.
@@ -458,8 +478,58 @@ std::vector<CheckResult> RobotChecker::run() {
                                  }));
   rows.push_back(check_rejection("reject negative gain (kd < 0)", &robot_state_t::rejected_gains,
                                  [](joint_command_t& c) { c.kd[0] = -1; }));
+  if (bus_.authenticated()) {
+    note("authentication");
+    for (auto& r : check_authentication()) rows.push_back(r);
+  }
   // Leave the robot in damping: stop commanding.
   rows.push_back(check_seq_order());
+  return rows;
+}
+
+std::vector<CheckResult> RobotChecker::check_authentication() {
+  std::vector<CheckResult> rows;
+  const auto plain = [](const joint_command_t& c) {
+    joint_command_t u = c;
+    u.auth = auth_t{};
+    std::vector<uint8_t> b(static_cast<size_t>(u.getEncodedSize()));
+    u.encode(b.data(), 0, static_cast<int>(b.size()));
+    return b;
+  };
+  rows.push_back(check_rejection(
+      "reject unauthenticated (no MAC)", &robot_state_t::rejected_unauthenticated,
+      [](joint_command_t&) {}, [&](const joint_command_t& c) { return Wire{plain(c), c.seq}; }));
+  rows.push_back(check_rejection(
+      "reject forged (another key)", &robot_state_t::rejected_bad_mac, [](joint_command_t&) {},
+      [&](const joint_command_t& c) {
+        std::array<uint8_t, kKeyBytes> other{};
+        for (size_t i = 0; i < other.size(); ++i) other[i] = static_cast<uint8_t>(i * 37 + 11);
+        MessageAuthenticator forger(other);
+        std::vector<uint8_t> b = plain(c);
+        forger.sign(bus_.channel("ROBOT_COMMAND"), b.data(), b.size(), wall_utime());
+        return Wire{b, c.seq};
+      }));
+  rows.push_back(check_rejection(
+      "reject tampered (one byte of a signed command)", &robot_state_t::rejected_bad_mac,
+      [](joint_command_t&) {},
+      [&](const joint_command_t& c) {
+        std::vector<uint8_t> b = bus_.encode_for("ROBOT_COMMAND", c);
+        b[b.size() / 2] ^= 0x10;
+        return Wire{b, c.seq};
+      }));
+  rows.push_back(check_rejection(
+      "reject replayed (a good command sent again)", &robot_state_t::rejected_replayed,
+      [](joint_command_t&) {},
+      [&](const joint_command_t& c) {
+        // An older good command than the newest (its seq would show if it were applied again).
+        return sent_.size() >= 10 ? sent_[sent_.size() - 10] : Wire{plain(c), c.seq};
+      }));
+  rows.push_back(check_rejection(
+      "reject replayed (utime outside the window)", &robot_state_t::rejected_replayed,
+      [](joint_command_t&) {},
+      [&](const joint_command_t& c) {
+        return Wire{bus_.encode_for("ROBOT_COMMAND", c, wall_utime() - 60'000'000), c.seq};
+      }));
   return rows;
 }
 

@@ -90,8 +90,18 @@ class RobotChecker {
   CheckResult check_clamp();
   // Sends one spoiled good command (tau_ff + 3 N m, then spoil) between good ones and checks
   // that counter rises by one, FLAG_CMD_REJECTED and reject_text show it and it is not applied.
+  // The bytes to send for a spoiled command and the seq they carry (authentication rows).
+  struct Wire {
+    std::vector<uint8_t> bytes;
+    int64_t seq;
+  };
+  using WireMaker = std::function<Wire(const joint_command_t& bad)>;
   CheckResult check_rejection(const std::string& name, int32_t robot_state_t::*counter,
-                              const std::function<void(joint_command_t&)>& spoil);
+                              const std::function<void(joint_command_t&)>& spoil,
+                              const WireMaker& wire = nullptr);
+  // With a key: unauthenticated, forged, tampered and replayed commands are refused, counted
+  // and never applied.
+  std::vector<CheckResult> check_authentication();
   CheckResult check_seq_order() const;
 
   LcmBus& bus_;
@@ -105,6 +115,7 @@ class RobotChecker {
   int64_t seq_ = 0;  // the checker's command seq
   int64_t last_send_us_ = 0;
   int64_t last_good_seq_ = -1;
+  std::vector<Wire> sent_;  // with a key: the newest good commands as sent, for the replay row
 };
 
 // Prints "PASS|FAIL  name  detail" rows and a summary line.

@@ -1,5 +1,7 @@
 #include "tools/timing/stack_probe.h"
 
+#include "core/transport/message_codec.h"
+
 #include "core/timing/rate_loop.h"
 
 namespace evoloco {
@@ -61,7 +63,7 @@ void StackProbe::set_recording(bool on) {
 
 void StackProbe::on_state(const lcm::ReceiveBuffer& rb) {
   const int64_t now = monotonic_ns();
-  if (state_.decode(rb.data, 0, rb.data_size) < 0) {
+  if (decode_message(rb.data, rb.data_size, state_) != DecodeStatus::kOk) {
     if (recording_) ++f_.undecodable;
     return;
   }
@@ -84,7 +86,7 @@ void StackProbe::on_state(const lcm::ReceiveBuffer& rb) {
 
 void StackProbe::on_command(const lcm::ReceiveBuffer& rb) {
   const int64_t now = monotonic_ns();
-  if (command_.decode(rb.data, 0, rb.data_size) < 0) {
+  if (decode_message(rb.data, rb.data_size, command_) != DecodeStatus::kOk) {
     if (recording_) ++f_.undecodable;
     return;
   }
@@ -110,7 +112,7 @@ void StackProbe::on_command(const lcm::ReceiveBuffer& rb) {
 }
 
 void StackProbe::on_status(const lcm::ReceiveBuffer& rb) {
-  if (status_.decode(rb.data, 0, rb.data_size) < 0) {
+  if (decode_message(rb.data, rb.data_size, status_) != DecodeStatus::kOk) {
     if (recording_) ++f_.undecodable;
     return;
   }
