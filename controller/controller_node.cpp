@@ -21,9 +21,12 @@ ControllerNode::ControllerNode(Controller& controller, LcmBus& bus,
   compute_us_.assign(kWindow, 0);
   subs_.push_back(bus_.subscribe<robot_state_t>(
       "ROBOT_STATE", [this](const robot_state_t& m, int64_t) { on_state(m); }));
-  subs_.back().set_queue_capacity(5);  // only the newest state matters
+  // Only the newest state matters, but every datagram must be seen to be counted: the tick
+  // drains the queue.
+  subs_.back().set_queue_capacity(200);
   subs_.push_back(bus_.subscribe<policy_select_t>(
       "POLICY_SELECT", [this](const policy_select_t& m, int64_t) { on_select(m); }));
+  subs_.back().set_queue_capacity(200);  // a hostile burst is counted, not lost in LCM's queue
   subs_.push_back(bus_.subscribe_raw("EVOLOCO_ARCHIVE",
                                      [this](const lcm::ReceiveBuffer& rb) { on_archive(rb); }));
   subs_.back().set_queue_capacity(2);
@@ -63,7 +66,8 @@ void ControllerNode::on_state(const robot_state_t& msg) {
       ++states_out_of_order_;
       return;
     }
-    std::fprintf(stderr, "evoloco-controller: robot state seq went back from %lld to %lld for %d "
+    std::fprintf(stderr,
+                 "evoloco-controller: robot state seq went back from %lld to %lld for %d "
                  "states: the robot restarted, following it\n",
                  static_cast<long long>(state_.seq), static_cast<long long>(msg.seq),
                  kRestartAfterStatesBehind);

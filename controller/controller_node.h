@@ -69,11 +69,11 @@ class ControllerNode {
   LcmBus& bus_;
   const ControllerNodeOptions options_;
   std::vector<LcmBus::Subscription> subs_;
-  robot_state_t state_{};    // newest state
+  robot_state_t state_{};      // newest state
   joint_command_t command_{};  // the command as sent
   bool have_state_ = false;
-  bool fresh_state_ = false;     // a state arrived since the last tick
-  int64_t state_recv_ns_ = 0;    // CLOCK_MONOTONIC when it arrived
+  bool fresh_state_ = false;   // a state arrived since the last tick
+  int64_t state_recv_ns_ = 0;  // CLOCK_MONOTONIC when it arrived
   int8_t last_mode_ = -1;
   int64_t last_status_ns_ = 0;
   int64_t ticks_ = 0;

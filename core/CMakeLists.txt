@@ -20,3 +20,6 @@ target_link_libraries(evoloco-lcm-sample PRIVATE core)
 
 add_executable(evoloco-keygen security/keygen_main.cpp)
 target_link_libraries(evoloco-keygen PRIVATE core)
+
+add_executable(evoloco-auth-bench security/auth_bench_main.cpp)
+target_link_libraries(evoloco-auth-bench PRIVATE core)

@@ -7,12 +7,15 @@
 //   ChannelStatsTable stats;
 //   stats.add("ROBOT_STATE", payload, recv_utime);
 //   stats.print(stdout);
+#include <array>
 #include <cstdint>
 #include <cstdio>
 #include <map>
 #include <optional>
 #include <span>
 #include <string>
+
+#include "lcmtypes/wire_reader.h"
 
 namespace evoloco {
 
@@ -26,7 +29,11 @@ struct ChannelStats {
   int64_t seq_gaps = 0;    // messages missing between consecutive seqs
   int64_t seq_resets = 0;  // seq went backwards or repeated
   int64_t dropped = 0;     // received but not recorded (logger buffer full)
-  std::string type;        // type name, "" when not an evoloco type
+  // Payloads that do not decode, by kind (index: DecodeStatus): a fingerprint that is not the
+  // channel's evoloco type, truncated, a bad length, trailing bytes. Recorded all the same.
+  std::array<int64_t, kNumDecodeStatus> undecodable{};
+  int64_t undecodable_total() const;
+  std::string type;  // type name, "" when not an evoloco type
 
   // Messages per second between the first and the last message (0 for fewer than two).
   double rate_hz() const;
@@ -43,6 +50,7 @@ class ChannelStatsTable {
   int64_t total_messages() const;
   int64_t total_gaps() const;
   int64_t total_dropped() const;
+  int64_t total_undecodable() const;
   // us between the first and the last message over all channels.
   int64_t duration_us() const;
 

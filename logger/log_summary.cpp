@@ -16,7 +16,8 @@ void add_file(const std::filesystem::path& log, LogSummary& s) {
     s.channels.add(ev->channel, ev->data, ev->timestamp_us);
     if (!s.run_info && ev->channel == kRunInfoChannel) {
       run_info_t info;
-      if (evoloco::decode_message(ev->data.data(), ev->data.size(), info) == evoloco::DecodeStatus::kOk) {
+      if (evoloco::decode_message(ev->data.data(), ev->data.size(), info) ==
+          evoloco::DecodeStatus::kOk) {
         s.run_info = std::move(info);
       }
     }

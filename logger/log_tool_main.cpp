@@ -18,11 +18,11 @@
 
 #include "controller/controller_options.h"
 
-#include "core/transport/message_codec.h"
 #include "core/archive/archive_file.h"
 #include "core/config/config.h"
 #include "core/robot/robot_model.h"
 #include "core/transport/lcm_bus.h"
+#include "core/transport/message_codec.h"
 #include "logger/csv_export.h"
 #include "logger/log_reader.h"
 #include "logger/log_summary.h"
@@ -208,7 +208,8 @@ int cmd_verify(int argc, const char* const* argv) {
       while (const auto e = reader.next()) {
         if (e->channel != command_channel) continue;
         evoloco::joint_command_t c;
-        if (evoloco::decode_message(e->data.data(), e->data.size(), c) == evoloco::DecodeStatus::kOk) {
+        if (evoloco::decode_message(e->data.data(), e->data.size(), c) ==
+            evoloco::DecodeStatus::kOk) {
           ++(*answers)[c.state_seq];
         }
       }

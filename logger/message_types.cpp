@@ -84,6 +84,20 @@ bool decode_exact(std::span<const uint8_t> payload, Msg& msg) {
   return decode_message(payload.data(), payload.size(), msg) == DecodeStatus::kOk;
 }
 
+// The authentication trailer: session, counter, utime and the MAC as 64 hex digits.
+void flatten_auth(const auth_t& a, RowBuilder& r) {
+  r.field("auth.session", a.session);
+  r.field("auth.counter", a.counter);
+  r.field("auth.utime", a.utime);
+  std::string hex;
+  for (const uint8_t b : a.mac) {
+    static const char* digits = "0123456789abcdef";
+    hex += digits[b >> 4];
+    hex += digits[b & 15];
+  }
+  r.field("auth.mac", hex);
+}
+
 void flatten_fields(const robot_state_t& m, RowBuilder& r) {
   r.field("utime", m.utime);
   r.field("seq", m.seq);
@@ -107,7 +121,12 @@ void flatten_fields(const robot_state_t& m, RowBuilder& r) {
   r.field("rejected_nonfinite", m.rejected_nonfinite);
   r.field("rejected_size", m.rejected_size);
   r.field("rejected_gains", m.rejected_gains);
+  r.field("rejected_undecodable", m.rejected_undecodable);
+  r.field("rejected_unauthenticated", m.rejected_unauthenticated);
+  r.field("rejected_bad_mac", m.rejected_bad_mac);
+  r.field("rejected_replayed", m.rejected_replayed);
   r.field("reject_text", m.reject_text);
+  flatten_auth(m.auth, r);
 }
 
 void flatten_fields(const joint_command_t& m, RowBuilder& r) {
@@ -121,6 +140,7 @@ void flatten_fields(const joint_command_t& m, RowBuilder& r) {
   r.array("qd_des", m.qd_des);
   r.array("kp", m.kp);
   r.array("kd", m.kd);
+  flatten_auth(m.auth, r);
 }
 
 void flatten_fields(const srbd_reference_t& m, RowBuilder& r) {
@@ -158,6 +178,10 @@ void flatten_fields(const controller_status_t& m, RowBuilder& r) {
   r.field("wbik_iterations", m.wbik_iterations);
   r.field("faults", m.faults);
   r.field("fault_text", m.fault_text);
+  r.field("dropped_undecodable", m.dropped_undecodable);
+  r.field("dropped_auth", m.dropped_auth);
+  r.field("dropped_invalid", m.dropped_invalid);
+  r.field("drop_text", m.drop_text);
 }
 
 void flatten_fields(const evolver_progress_t& m, RowBuilder& r) {
@@ -185,6 +209,7 @@ void flatten_fields(const policy_select_t& m, RowBuilder& r) {
   r.field("by_heading", m.by_heading);
   r.field("cell", m.cell);
   r.field("heading_rad", m.heading_rad);
+  flatten_auth(m.auth, r);
 }
 
 void flatten_fields(const sim_control_t& m, RowBuilder& r) {
@@ -197,6 +222,7 @@ void flatten_fields(const sim_control_t& m, RowBuilder& r) {
   r.array("base_quat_world", m.base_quat_world);
   r.field("num_joints", m.num_joints);
   r.array("q", m.q);
+  flatten_auth(m.auth, r);
 }
 
 void flatten_fields(const run_info_t& m, RowBuilder& r) {
@@ -266,8 +292,14 @@ bool flatten(std::span<const uint8_t> payload, FlatMessage& out) {
 }
 
 template <class Msg>
+DecodeStatus check(std::span<const uint8_t> payload) {
+  Msg msg;
+  return decode_message(payload.data(), payload.size(), msg);
+}
+
+template <class Msg>
 MessageType entry(bool has_header) {
-  return {Msg::getTypeName(), Msg::getHash(), has_header, &flatten<Msg>};
+  return {Msg::getTypeName(), Msg::getHash(), has_header, &flatten<Msg>, &check<Msg>};
 }
 
 }  // namespace

@@ -13,6 +13,8 @@
 #include <utility>
 #include <vector>
 
+#include "lcmtypes/wire_reader.h"
+
 namespace evoloco {
 
 // One CSV row: column name and formatted value, in field order.
@@ -34,6 +36,8 @@ struct MessageType {
   // Decodes the whole payload (fingerprint included) and flattens it. False when the bytes do
   // not decode as this type or leave bytes over.
   bool (*flatten)(std::span<const uint8_t> payload, FlatMessage& out);
+  // Runs the validating decode path (core/transport/message_codec.h) on the payload.
+  DecodeStatus (*check)(std::span<const uint8_t> payload);
 };
 
 // Every type of package evoloco.

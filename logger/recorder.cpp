@@ -97,7 +97,8 @@ void Recorder::write_one(const MessageRing::Message& m) {
   const MessageType* t = find_message_type(m.data);
   if (t && t->fingerprint == archive_t::getHash()) {
     archive_t archive;
-    if (evoloco::decode_message(m.data.data(), m.data.size(), archive) == evoloco::DecodeStatus::kOk &&
+    if (evoloco::decode_message(m.data.data(), m.data.size(), archive) ==
+            evoloco::DecodeStatus::kOk &&
         archive.archive_id != archive_id_) {
       archive_id_ = archive.archive_id;
       set_entry(run_info_, "archive_id", archive_id_);
@@ -108,7 +109,8 @@ void Recorder::write_one(const MessageRing::Message& m) {
   // in ours, so every later file of a rotated set names them too.
   if (t && t->fingerprint == run_info_t::getHash()) {
     run_info_t other;
-    if (evoloco::decode_message(m.data.data(), m.data.size(), other) == evoloco::DecodeStatus::kOk &&
+    if (evoloco::decode_message(m.data.data(), m.data.size(), other) ==
+            evoloco::DecodeStatus::kOk &&
         merge_process_run_info(run_info_, other)) {
       writer_.update_run_info(run_info_);
     }

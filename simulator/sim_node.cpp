@@ -28,9 +28,10 @@ SimNode::SimNode(Simulator& sim, LcmBus& bus, const NodeOptions& options)
     : sim_(sim), bus_(bus), options_(options) {
   command_sub_ = bus_.subscribe<joint_command_t>(
       "ROBOT_COMMAND", [this](const joint_command_t& msg, int64_t) { on_command(msg); });
-  command_sub_.set_queue_capacity(100);
+  command_sub_.set_queue_capacity(200);  // counted, not lost in LCM's queue, under a burst
   control_sub_ = bus_.subscribe<sim_control_t>(
       "SIM_CONTROL", [this](const sim_control_t& msg, int64_t) { on_control(msg); });
+  control_sub_.set_queue_capacity(100);  // a burst of hostile datagrams is counted, not lost
 }
 
 void SimNode::on_command(const joint_command_t& cmd) {

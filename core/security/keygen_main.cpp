@@ -16,9 +16,10 @@ int main(int argc, char** argv) {
     if (!cfg.parse(argc, argv)) return 0;
     const auto path = cfg.get_path("out");
     evoloco::write_new_key_file(path);
-    std::printf("evoloco-keygen: wrote %s (32 bytes, mode 0600); give every process of the stack "
-                "--security.key_file %s\n",
-                path.c_str(), path.c_str());
+    std::printf(
+        "evoloco-keygen: wrote %s (32 bytes, mode 0600); give every process of the stack "
+        "--security.key_file %s\n",
+        path.c_str(), path.c_str());
     return 0;
   });
 }

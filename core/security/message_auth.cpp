@@ -48,8 +48,8 @@ std::array<uint8_t, kKeyBytes> load_key_file(const std::filesystem::path& path) 
   const std::string where = "security.key_file '" + path.string() + "': ";
   struct stat st {};
   if (::stat(path.c_str(), &st) != 0) {
-    throw SecurityError(where + std::strerror(errno) +
-                        " (make one with: evoloco-keygen --out " + path.string() + ")");
+    throw SecurityError(where + std::strerror(errno) + " (make one with: evoloco-keygen --out " +
+                        path.string() + ")");
   }
   if (!S_ISREG(st.st_mode)) throw SecurityError(where + "not a regular file");
   if ((st.st_mode & 077) != 0) {
@@ -90,8 +90,7 @@ void write_new_key_file(const std::filesystem::path& path) {
   }
 }
 
-MessageAuthenticator::MessageAuthenticator(const std::array<uint8_t, kKeyBytes>& key)
-    : key_(key) {
+MessageAuthenticator::MessageAuthenticator(const std::array<uint8_t, kKeyBytes>& key) : key_(key) {
   init_sodium();
   do {
     randombytes_buf(&session_, sizeof session_);

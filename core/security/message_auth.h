@@ -38,7 +38,7 @@ enum class AuthVerdict : uint8_t {
   kAuthentic = 0,
   kUnauthenticated,  ///< session 0 / no trailer: the sender has no key
   kBadMac,           ///< the MAC does not verify: forged, or tampered with on the way
-  kReplayed,         ///< authentic, but its counter did not increase or its utime is outside the window
+  kReplayed,  ///< authentic, but its counter did not increase or its utime is outside the window
 };
 const char* to_string(AuthVerdict v);
 

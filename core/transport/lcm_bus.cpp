@@ -205,9 +205,10 @@ std::string LcmBus::drop_text() const {
   for (const auto& [name, c] : counts_) {
     if (c.dropped() == 0) continue;
     std::string kinds = c.decode.dropped() ? c.decode.text() : "";
-    for (const auto& [label, n] : {std::pair<const char*, int64_t>{"unauthenticated", c.unauthenticated},
-                                   {"bad_mac", c.bad_mac},
-                                   {"replayed", c.replayed}}) {
+    for (const auto& [label, n] :
+         {std::pair<const char*, int64_t>{"unauthenticated", c.unauthenticated},
+          {"bad_mac", c.bad_mac},
+          {"replayed", c.replayed}}) {
       if (n == 0) continue;
       if (!kinds.empty()) kinds += ", ";
       kinds += std::string(label) + " " + std::to_string(n);

@@ -34,10 +34,10 @@ class TransportError : public std::runtime_error {
 inline constexpr const char* kDefaultLcmUrl = "udpm://239.255.76.67:7667?ttl=0";
 
 struct BusOptions {
-  std::string url;             // "" -> $LCM_DEFAULT_URL, else kDefaultLcmUrl
-  std::string channel_suffix;  // appended to every channel name, e.g. "_sim2"
-  std::string key_file;        // "": no authentication; else the 32-byte key (mode 0600)
-  int64_t auth_window_ms = 1000;  // how far an authenticated message's utime may be from now
+  std::string url{};                // "" -> $LCM_DEFAULT_URL, else kDefaultLcmUrl
+  std::string channel_suffix{};     // appended to every channel name, e.g. "_sim2"
+  std::string key_file{};           // "": no authentication; else the 32-byte key (mode 0600)
+  int64_t auth_window_ms = 1000;    // how far an authenticated message's utime may be from now
   std::string program = "evoloco";  // names the process in warnings
 };
 
@@ -48,13 +48,15 @@ BusOptions bus_options(const Config& config);
 
 /// Types whose messages carry an auth_t trailer (docs/lcm-interface.md, "Authentication").
 template <class Msg>
-concept Authenticated = requires(Msg m) { m.auth.mac[0]; };
+concept Authenticated = requires(Msg m) {
+  m.auth.mac[0];
+};
 
 /// What a subscription dropped, per kind (index: DecodeStatus / AuthVerdict).
 struct ChannelCounts {
-  DecodeCounts decode;        // kOk: delivered to the handler
+  DecodeCounts decode;  // kOk: delivered to the handler
   int64_t unauthenticated = 0;
-  int64_t bad_mac = 0;        // forged or tampered
+  int64_t bad_mac = 0;  // forged or tampered
   int64_t replayed = 0;
   int64_t auth_dropped() const { return unauthenticated + bad_mac + replayed; }
   int64_t dropped() const { return decode.dropped() + auth_dropped(); }
@@ -108,9 +110,9 @@ class LcmBus {
   /// (each call takes the next counter), with a zero trailer when not. `utime_us` overrides the
   /// trailer's send time (conformance checks of the replay window).
   template <class Msg>
-    requires Authenticated<Msg>
-  std::vector<uint8_t> encode_for(const std::string& base_channel, const Msg& msg,
-                                  std::optional<int64_t> utime_us = std::nullopt) {
+  requires Authenticated<Msg> std::vector<uint8_t> encode_for(
+      const std::string& base_channel, const Msg& msg,
+      std::optional<int64_t> utime_us = std::nullopt) {
     std::vector<uint8_t> bytes(static_cast<size_t>(msg.getEncodedSize()));
     msg.encode(bytes.data(), 0, static_cast<int>(bytes.size()));
     std::lock_guard lock(publish_mutex_);
@@ -188,12 +190,12 @@ class LcmBus {
   lcm::LCM lcm_;
   std::optional<MessageAuthenticator> auth_;
   std::map<std::string, ChannelCounts> counts_;  // by base channel; nodes never move
-  std::deque<ReplayGuard> guards_;              // one per authenticated subscription
+  std::deque<ReplayGuard> guards_;               // one per authenticated subscription
   std::mutex publish_mutex_;
   std::vector<uint8_t> publish_buffer_;
   std::exception_ptr handler_error_;  // thrown inside a handler; rethrown by handle_timeout_ms
   std::string last_auth_refusal_;
-  std::string dispatch_channel_;      // full name of the message being dispatched
+  std::string dispatch_channel_;  // full name of the message being dispatched
 };
 
 // Wall clock in microseconds (the utime of messages).

@@ -1,10 +1,10 @@
 #include "tools/hostile/hostile_traffic.h"
 
+#include <time.h>
 #include <evoloco/joint_command_t.hpp>
 #include <evoloco/policy_select_t.hpp>
 #include <evoloco/robot_state_t.hpp>
 #include <evoloco/sim_control_t.hpp>
-#include <time.h>
 
 #include <cmath>
 #include <cstdio>
@@ -212,7 +212,8 @@ std::vector<uint8_t> make_hostile(HostileKind kind, const std::string& channel,
     case HostileKind::kBitFlipped: {
       std::vector<uint8_t> b = base;
       const int flips = 1 + static_cast<int>(rng() % 4);
-      for (int f = 0; f < flips; ++f) b[rng() % b.size()] ^= static_cast<uint8_t>(1u << (rng() % 8));
+      for (int f = 0; f < flips; ++f)
+        b[rng() % b.size()] ^= static_cast<uint8_t>(1u << (rng() % 8));
       return b;
     }
     case HostileKind::kForged:

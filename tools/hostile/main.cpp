@@ -28,10 +28,10 @@ int main(int argc, char** argv) {
                         "sprays the stack's LCM channels with hostile messages built from the "
                         "real traffic it hears; prints what it sent per channel and kind");
     evoloco::add_bus_options(cfg.options());
-    cfg.options().add_options()(
-        "channels", po::value<std::string>()->default_value(
-                        "ROBOT_COMMAND,ROBOT_STATE,POLICY_SELECT,SIM_CONTROL"),
-        "comma-separated channels to spray")(
+    cfg.options().add_options()("channels",
+                                po::value<std::string>()->default_value(
+                                    "ROBOT_COMMAND,ROBOT_STATE,POLICY_SELECT,SIM_CONTROL"),
+                                "comma-separated channels to spray")(
         "kinds",
         po::value<std::string>()->default_value(
             "random,truncated,bad_length,nan,replayed,reordered,bit_flipped,forged"),
@@ -71,10 +71,11 @@ int main(int argc, char** argv) {
     for (const auto& [channel, counts] : r.sent) {
       std::printf("sent %s %lld\n", channel.c_str(), static_cast<long long>(r.sent_on(channel)));
     }
-    std::printf("evoloco-spray: %lld hostile messages in %.2f s (%.0f Hz), built from %lld real "
-                "ones\n",
-                static_cast<long long>(r.total), r.wall_s, r.wall_s > 0 ? r.total / r.wall_s : 0.0,
-                static_cast<long long>(r.real_messages_seen));
+    std::printf(
+        "evoloco-spray: %lld hostile messages in %.2f s (%.0f Hz), built from %lld real "
+        "ones\n",
+        static_cast<long long>(r.total), r.wall_s, r.wall_s > 0 ? r.total / r.wall_s : 0.0,
+        static_cast<long long>(r.real_messages_seen));
     return 0;
   });
 }

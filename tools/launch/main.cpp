@@ -69,7 +69,10 @@ int main(int argc, char** argv) {
         "launch.grace", po::value<double>()->default_value(2.0, "2"),
         "s between SIGTERM and SIGKILL when stopping")(
         "launch.duration", po::value<double>()->default_value(0.0, "0"),
-        "s, then stop everything (exit 0); 0: until Ctrl-C/SIGTERM or an exit");
+        "s, then stop everything (exit 0); 0: until Ctrl-C/SIGTERM or an exit")(
+        "security.key_file", po::value<std::string>()->default_value(""),
+        "key file given to the simulator and the controller as --security.key_file "
+        "(authenticated commands, docs/lcm-interface.md); empty: none");
     for (const Slot& s : kSlots) {
       const std::string n = s.name;
       cfg.options().add_options()((n + ".run").c_str(), po::value<bool>()->default_value(s.run),
@@ -114,6 +117,11 @@ int main(int argc, char** argv) {
       spec.argv.push_back(path.string());
       std::istringstream words(expand(cfg.get<std::string>(n + ".args")));
       for (std::string w; words >> w;) spec.argv.push_back(w);
+      if (const std::string key = cfg.get<std::string>("security.key_file");
+          !key.empty() && (n == "simulator" || n == "controller")) {
+        spec.argv.push_back("--security.key_file");
+        spec.argv.push_back(cfg.get_path("security.key_file").string());
+      }
       const std::string on_exit = cfg.get<std::string>(n + ".on_exit");
       if (on_exit == "stop") {
         spec.on_exit = ProcessSpec::OnExit::kStop;

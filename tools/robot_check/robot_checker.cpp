@@ -498,7 +498,10 @@ std::vector<CheckResult> RobotChecker::check_authentication() {
   };
   rows.push_back(check_rejection(
       "reject unauthenticated (no MAC)", &robot_state_t::rejected_unauthenticated,
-      [](joint_command_t&) {}, [&](const joint_command_t& c) { return Wire{plain(c), c.seq}; }));
+      [](joint_command_t&) {},
+      [&](const joint_command_t& c) {
+        return Wire{plain(c), c.seq};
+      }));
   rows.push_back(check_rejection(
       "reject forged (another key)", &robot_state_t::rejected_bad_mac, [](joint_command_t&) {},
       [&](const joint_command_t& c) {

@@ -117,9 +117,9 @@ TEST_F(LoggerProcess, RecordsAPublisherProcessAndPrintsStatisticsOnSigterm) {
   const fs::path log = record(scratch_.path() / "logs", {"--run.configs", simulator_ini.string()});
   const std::string out = read_text(logger_out_);
   EXPECT_NE(out.find("stopped (Terminated)"), std::string::npos) << out;
-  // channel, type, messages, rate, bytes, seq gaps, resets, dropped
+  // channel, type, messages, rate, bytes, seq gaps, resets, dropped, undecodable
   EXPECT_TRUE(std::regex_search(
-      out, std::regex(R"(ROBOT_STATE +robot_state_t +300 +[0-9.]+ +[0-9]+ +7 +0 +0\n)")))
+      out, std::regex(R"(ROBOT_STATE +robot_state_t +300 +[0-9.]+ +[0-9]+ +7 +0 +0 +0\n)")))
       << out;
   EXPECT_TRUE(std::regex_search(out, std::regex(R"(ROBOT_COMMAND +joint_command_t +300 )"))) << out;
 

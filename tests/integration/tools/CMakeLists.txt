@@ -11,3 +11,7 @@ add_dependencies(robot_check_test fake_robot evoloco-robot-check evoloco-simulat
 
 evoloco_add_test(launch_test SOURCES launch_test.cpp LIBS core LABEL integration NETNS TIMEOUT 180)
 add_dependencies(launch_test evoloco-launch evoloco-simulator evoloco-controller)
+
+evoloco_add_test(hostile_traffic_test SOURCES hostile_traffic_test.cpp LIBS core
+                 LABEL integration NETNS TIMEOUT 240)
+add_dependencies(hostile_traffic_test evoloco-spray evoloco-simulator evoloco-controller)

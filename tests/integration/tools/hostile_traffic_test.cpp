@@ -101,6 +101,13 @@ class HostileTraffic : public ::testing::Test {
                                      "1.0",
                                      "--control.auto_stand",
                                      "true"};
+    // As on a robot: the real-time processes run SCHED_FIFO (when permitted), so a busy
+    // machine (CI, other tests) does not starve them and what is tested is the hostile traffic.
+    // A stall of this VM (tens of ms, seen at load 20 even under SCHED_FIFO) must not be
+    // mistaken for the traffic's doing: the detection times are the fault tests' business.
+    sim.insert(sim.end(), {"--realtime.fifo_priority", "80", "--safety.watchdog_ms", "500"});
+    ctrl.insert(ctrl.end(), {"--realtime.fifo_priority", "70", "--realtime.lock_memory", "true",
+                             "--control.state_timeout_ms", "500"});
     sim.insert(sim.end(), key.begin(), key.end());
     ctrl.insert(ctrl.end(), key.begin(), key.end());
     sim_ = std::make_unique<Subprocess>(sim, dir_.path() / "sim.log");
@@ -133,6 +140,10 @@ class HostileTraffic : public ::testing::Test {
       fell_ = fell_ || (state_.flags & robot_state_t::FLAG_FALLEN);
     }
     EXPECT_EQ(rc.value_or(-1), 0) << testing::read_text(out);
+    // Counts from after the last hostile message: a status published 200 ms later (status is
+    // 10 Hz), and the robot's state of then.
+    const int64_t done_us = wall_utime();
+    EXPECT_TRUE(wait_for([&] { return status_.utime > done_us + 200'000; }, 10s));
     return parse_spray(testing::read_text(out));
   }
   std::string logs() const {
@@ -175,16 +186,16 @@ TEST_F(HostileTraffic, KeyedStackRefusesAndCountsEveryKind) {
   const int64_t kernel_drops_before = udp_receive_buffer_drops();
   const Sprayed s = spray("random,truncated,bad_length,nan,replayed,reordered,bit_flipped,forged");
   const int64_t kernel_drops = udp_receive_buffer_drops() - kernel_drops_before;
-  ASSERT_TRUE(wait_for([&] { return status_.ticks > ticks_before + 100; }, 5s)) << logs();
   std::printf("%s", s.output.c_str());
-  std::printf("robot lowest trunk height %.3f m; controller ticks during the spray %lld; kernel "
-              "receive-buffer drops %lld\ncontroller: %s\n",
-              lowest_height_, static_cast<long long>(status_.ticks - ticks_before),
-              static_cast<long long>(kernel_drops), status_.drop_text.c_str());
+  std::printf(
+      "robot lowest trunk height %.3f m; controller ticks during the spray %lld; kernel "
+      "receive-buffer drops %lld\ncontroller: %s\n",
+      lowest_height_, static_cast<long long>(status_.ticks - ticks_before),
+      static_cast<long long>(kernel_drops), status_.drop_text.c_str());
 
   EXPECT_FALSE(fell_) << logs();
   EXPECT_GT(lowest_height_, 0.40) << logs();
-  EXPECT_EQ(status_.mode, controller_status_t::MODE_STAND) << status_.fault_text;
+  EXPECT_EQ(status_.mode, +controller_status_t::MODE_STAND) << status_.fault_text;
   EXPECT_EQ(status_.faults, 0) << status_.fault_text;
   // The controller kept ticking through it (its rate is a benchmark figure, not asserted).
   EXPECT_GT(status_.ticks, ticks_before + 1000);
@@ -192,9 +203,8 @@ TEST_F(HostileTraffic, KeyedStackRefusesAndCountsEveryKind) {
   const auto controller = per_channel(status_.drop_text);
   const int64_t sent_states = s.sent.at("ROBOT_STATE"), sent_selects = s.sent.at("POLICY_SELECT");
   EXPECT_GT(sent_states, 2000);
-  const int64_t counted_states =
-      controller.count("ROBOT_STATE") ? controller.at("ROBOT_STATE") : 0;
-  EXPECT_LE(counted_states, sent_states);
+  const int64_t counted_states = controller.count("ROBOT_STATE") ? controller.at("ROBOT_STATE") : 0;
+  EXPECT_LE(counted_states, sent_states + sent_states / 100);  // + real states reordered
   EXPECT_GE(counted_states + kernel_drops, sent_states) << status_.drop_text;
   const int64_t counted_selects =
       controller.count("POLICY_SELECT") ? controller.at("POLICY_SELECT") : 0;
@@ -206,8 +216,8 @@ TEST_F(HostileTraffic, KeyedStackRefusesAndCountsEveryKind) {
   EXPECT_LE(robot_counted, sent_commands);
   EXPECT_GE(robot_counted + kernel_drops, sent_commands)
       << "undecodable " << state_.rejected_undecodable << " unauthenticated "
-      << state_.rejected_unauthenticated << " bad_mac " << state_.rejected_bad_mac
-      << " replayed " << state_.rejected_replayed;
+      << state_.rejected_unauthenticated << " bad_mac " << state_.rejected_bad_mac << " replayed "
+      << state_.rejected_replayed;
   EXPECT_GT(state_.rejected_unauthenticated, 0);  // the forged take-over commands
   EXPECT_GT(state_.rejected_bad_mac, 0);          // tampered and bit-flipped
   EXPECT_GT(state_.rejected_replayed, 0);         // replayed and reordered
@@ -230,14 +240,12 @@ TEST_F(HostileTraffic, UnkeyedStackSurvivesAndCountsMalformedMessages) {
   // valid messages refused by the robot's and the controller's own rules.
   const Sprayed s = spray("random,truncated,bad_length,nan");
   const int64_t kernel_drops = udp_receive_buffer_drops() - kernel_drops_before;
-  ASSERT_TRUE(wait_for([&] { return states_ > 0; }, 5s));
-  wait_for([&] { return false; }, 300ms);
   std::printf("%s", s.output.c_str());
   std::printf("lowest trunk height %.3f m; controller: %s\n", lowest_height_,
               status_.drop_text.c_str());
   EXPECT_FALSE(fell_) << logs();
   EXPECT_GT(lowest_height_, 0.40) << logs();
-  EXPECT_EQ(status_.mode, controller_status_t::MODE_STAND) << status_.fault_text;
+  EXPECT_EQ(status_.mode, +controller_status_t::MODE_STAND) << status_.fault_text;
   const int64_t robot_counted = state_.rejected_undecodable + state_.rejected_nonfinite;
   EXPECT_LE(robot_counted, s.sent.at("ROBOT_COMMAND"));
   EXPECT_GE(robot_counted + kernel_drops, s.sent.at("ROBOT_COMMAND"))
@@ -248,6 +256,10 @@ TEST_F(HostileTraffic, UnkeyedStackSurvivesAndCountsMalformedMessages) {
             s.sent.at("ROBOT_STATE"))
       << status_.drop_text;
   stop_all();
+  const auto sim = simulator_drops();
+  EXPECT_GE((sim.count("SIM_CONTROL") ? sim.at("SIM_CONTROL") : 0) + kernel_drops,
+            s.sent.at("SIM_CONTROL"))
+      << logs();
 }
 
 }  // namespace

@@ -26,8 +26,15 @@ std::array<uint8_t, kKeyBytes> key_of(uint8_t fill) {
 constexpr int64_t kNow = 1'800'000'000'000'000;  // us
 constexpr int64_t kWindow = 1'000'000;
 
+// A sample command with a zero trailer, as a sender without a key sends it.
+std::vector<uint8_t> plain_command() {
+  joint_command_t c = testing::make_sample_messages(4).joint_command;
+  c.auth = auth_t{};
+  return encode(c);
+}
+
 std::vector<uint8_t> signed_command(MessageAuthenticator& a, int64_t utime = kNow) {
-  auto b = encode(testing::make_sample_messages(4).joint_command);
+  auto b = plain_command();
   a.sign("ROBOT_COMMAND", b.data(), b.size(), utime);
   return b;
 }
@@ -59,10 +66,9 @@ TEST(MessageAuth, TamperedForgedUnsignedAndOtherChannelAreRefused) {
   }
   MessageAuthenticator forger(key_of(8));  // another key
   const auto forged = signed_command(forger);
-  EXPECT_EQ(receiver.check("ROBOT_COMMAND", forged.data(), forged.size(), t),
-            AuthVerdict::kBadMac);
+  EXPECT_EQ(receiver.check("ROBOT_COMMAND", forged.data(), forged.size(), t), AuthVerdict::kBadMac);
   EXPECT_EQ(receiver.check("SIM_CONTROL", good.data(), good.size(), t), AuthVerdict::kBadMac);
-  const auto unsigned_bytes = encode(testing::make_sample_messages(4).joint_command);
+  const auto unsigned_bytes = plain_command();
   EXPECT_EQ(receiver.check("ROBOT_COMMAND", unsigned_bytes.data(), unsigned_bytes.size(), t),
             AuthVerdict::kUnauthenticated);
 }
@@ -85,8 +91,7 @@ TEST(MessageAuth, ReplaysAndStaleMessagesAreRefused) {
   // A message outside the utime window, e.g. recorded yesterday, is refused even when new.
   const auto late = signed_command(sender, kNow - 2 * kWindow);
   AuthTrailer t3;
-  ASSERT_EQ(receiver.check("ROBOT_COMMAND", late.data(), late.size(), t3),
-            AuthVerdict::kAuthentic);
+  ASSERT_EQ(receiver.check("ROBOT_COMMAND", late.data(), late.size(), t3), AuthVerdict::kAuthentic);
   EXPECT_EQ(guard.accept(t3, kNow), AuthVerdict::kReplayed);
   // A restarted sender (new session) is accepted with its counter starting again at 1.
   MessageAuthenticator restarted(key_of(1));
@@ -122,9 +127,7 @@ TEST_F(KeyFile, NewKeyLoadsAndIsNeverOverwritten) {
 
 TEST_F(KeyFile, BadFilesAreNamedWithWhatIsWrong) {
   const fs::path p = dir_ / "k";
-  {
-    std::ofstream(p) << std::string(32, 'a');
-  }
+  { std::ofstream(p) << std::string(32, 'a'); }
   fs::permissions(p, fs::perms::owner_read | fs::perms::owner_write | fs::perms::group_read);
   try {
     load_key_file(p);
@@ -135,9 +138,7 @@ TEST_F(KeyFile, BadFilesAreNamedWithWhatIsWrong) {
   }
   fs::permissions(p, fs::perms::owner_read | fs::perms::owner_write);
   EXPECT_NO_THROW(load_key_file(p));
-  {
-    std::ofstream(p) << std::string(31, 'a');
-  }
+  { std::ofstream(p) << std::string(31, 'a'); }
   EXPECT_THROW(load_key_file(p), SecurityError);
   EXPECT_THROW(load_key_file(dir_ / "missing"), SecurityError);
 }
@@ -152,9 +153,10 @@ TEST_F(KeyFile, BusSignsChecksAndCounts) {
   BusOptions keyed{.url = url, .key_file = key.string()};
   LcmBus bus(keyed);  // memq:// is per LCM instance: one bus publishes and receives
   int delivered = 0;
-  auto sub = bus.subscribe<joint_command_t>(
-      "ROBOT_COMMAND", [&](const joint_command_t&, int64_t) { ++delivered; });
-  const joint_command_t cmd = testing::make_sample_messages(2).joint_command;
+  auto sub = bus.subscribe<joint_command_t>("ROBOT_COMMAND",
+                                            [&](const joint_command_t&, int64_t) { ++delivered; });
+  joint_command_t cmd = testing::make_sample_messages(2).joint_command;
+  cmd.auth = auth_t{};
   bus.publish("ROBOT_COMMAND", cmd);
   bus.publish("ROBOT_COMMAND", cmd);
   while (bus.handle_timeout_ms(0) > 0) {

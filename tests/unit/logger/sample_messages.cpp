@@ -32,6 +32,14 @@ class Values {
 
 }  // namespace
 
+// A trailer with seeded values (not a valid MAC: export and logs carry it as it is).
+void fill_auth(auth_t& a, Values& v) {
+  a.session = v.big();
+  a.counter = v.big();
+  a.utime = v.big();
+  for (auto& b : a.mac) b = static_cast<uint8_t>(v.integer());
+}
+
 robot_state_t make_robot_state(int64_t seq, uint64_t seed) {
   Values v(seed * 1000003 + static_cast<uint64_t>(seq));
   robot_state_t m{};
@@ -59,13 +67,18 @@ robot_state_t make_robot_state(int64_t seq, uint64_t seed) {
   m.rejected_nonfinite = v.integer();
   m.rejected_size = v.integer();
   m.rejected_gains = v.integer();
+  m.rejected_undecodable = v.integer();
+  m.rejected_unauthenticated = v.integer();
+  m.rejected_bad_mac = v.integer();
+  m.rejected_replayed = v.integer();
   m.reject_text = "kp < 0 on joint " + std::to_string(seq % 12);
+  fill_auth(m.auth, v);
   return m;
 }
 
 SampleMessages make_sample_messages(uint64_t seed) {
   Values v(seed);
-  SampleMessages s;
+  SampleMessages s{};  // {}: LCM types leave their fields uninitialised
   s.robot_state = make_robot_state(7, seed);
 
   auto& c = s.joint_command;
@@ -79,6 +92,7 @@ SampleMessages make_sample_messages(uint64_t seed) {
   c.qd_des = v.reals(12);
   c.kp = v.reals(12);
   c.kd = v.reals(12);
+  fill_auth(c.auth, v);
 
   auto& r = s.srbd_reference;
   r.utime = v.big();
@@ -116,6 +130,10 @@ SampleMessages make_sample_messages(uint64_t seed) {
   st.wbik_iterations = v.integer();
   st.faults = v.integer();
   st.fault_text = "tilt, \"quoted\" and\nmultiline";  // CSV quoting
+  st.dropped_undecodable = v.big();
+  st.dropped_auth = v.big();
+  st.dropped_invalid = v.big();
+  st.drop_text = "ROBOT_STATE truncated 2, bad_mac 1";
 
   auto& a = s.archive;
   a.utime = v.big();
@@ -170,6 +188,7 @@ SampleMessages make_sample_messages(uint64_t seed) {
   ps.by_heading = v.flag();
   ps.cell = v.integer();
   ps.heading_rad = v.real();
+  fill_auth(ps.auth, v);
 
   auto& sc = s.sim_control;
   sc.utime = v.big();
@@ -181,6 +200,7 @@ SampleMessages make_sample_messages(uint64_t seed) {
   v.fill(sc.base_quat_world);
   sc.num_joints = 12;
   sc.q = v.reals(12);
+  fill_auth(sc.auth, v);
 
   auto& ri = s.run_info;
   ri.utime = v.big();
