@@ -239,6 +239,11 @@ void Controller::fill_impedance(const Eigen::VectorXd& q_d, const Eigen::VectorX
   }
 }
 
+const joint_command_t& Controller::resend() {
+  command_.seq = command_seq_++;
+  return command_;
+}
+
 const joint_command_t& Controller::tick_stale(const std::string& why) {
   if (status_.mode != controller_status_t::MODE_IDLE &&
       status_.mode != controller_status_t::MODE_DAMP) {

@@ -70,6 +70,8 @@ class Controller {
 
   // One control tick at controller time now_s with the newest state.
   const joint_command_t& tick(const robot_state_t& state);
+  // The last command again with a new seq (lockstep: the robot re-sent the state it answers).
+  const joint_command_t& resend();
   // The loop saw no fresh state for too long: damping and a latched fault.
   const joint_command_t& tick_stale(const std::string& why);
 

@@ -11,7 +11,10 @@ namespace evoloco {
 
 namespace {
 constexpr size_t kWindow = 1000;  // ticks per timing window
-}
+// Lockstep: a state up to this many seqs older than the last one answered is a late duplicate;
+// further back is a robot that started again.
+constexpr int64_t kLateWindow = 100;
+}  // namespace
 
 ControllerNode::ControllerNode(Controller& controller, LcmBus& bus,
                                const ControllerNodeOptions& options)
@@ -105,7 +108,9 @@ void ControllerNode::publish_status(int64_t now_us) {
 }
 
 int ControllerNode::run(const volatile std::sig_atomic_t& stop) {
-  const int64_t timeout_ns = static_cast<int64_t>(options_.state_timeout_s * 1e9);
+  const bool lockstep = options_.mode == ControllerNodeOptions::Mode::kLockstep;
+  const int64_t timeout_ns = static_cast<int64_t>(
+      (lockstep ? options_.lockstep_state_timeout_s : options_.state_timeout_s) * 1e9);
   const int64_t status_ns = static_cast<int64_t>(1e9 / options_.status_rate_hz);
   const int64_t start_ns = monotonic_ns();
   int64_t last_tick_ns = start_ns;
@@ -115,12 +120,26 @@ int ControllerNode::run(const volatile std::sig_atomic_t& stop) {
     const int64_t now0 = monotonic_ns();
     if (options_.duration_s > 0 && now0 - start_ns > options_.duration_s * 1e9) break;
     bool tick_now = false;
-    if (options_.mode == ControllerNodeOptions::Mode::kLockstep) {
+    if (lockstep) {
       // Wait for a state; the timeout keeps status and stale detection alive.
-      bus_.handle_timeout_ms(static_cast<int>(std::max<int64_t>(1, timeout_ns / 1'000'000)));
+      bus_.handle_timeout_ms(static_cast<int>(std::clamp<int64_t>(timeout_ns / 1'000'000, 1, 100)));
       while (bus_.handle_timeout_ms(0) > 0) {
       }
       tick_now = fresh_state_;
+      if (fresh_state_ && answered_seq_ >= 0 && state_.seq <= answered_seq_ &&
+          state_.seq > answered_seq_ - kLateWindow) {
+        // The robot re-sent a state it has no answer to (ours was lost): the same answer again.
+        // An older one is a late duplicate: nothing to answer.
+        if (state_.seq == answered_seq_) {
+          controller_.resend();
+          publish_command();
+          ++lockstep_resends_;
+        } else {
+          ++lockstep_late_;
+        }
+        last_state_ns = state_recv_ns_;
+        fresh_state_ = tick_now = false;
+      }
       // Stale only once a robot has spoken: start-up order of the processes does not matter.
       if (!tick_now && have_state_ && monotonic_ns() - last_state_ns > timeout_ns) {
         controller_.tick_stale("no robot state for " +
@@ -145,6 +164,7 @@ int ControllerNode::run(const volatile std::sig_atomic_t& stop) {
       } else {
         controller_.tick(state_);
         publish_command();
+        answered_seq_ = state_.seq;
       }
       fresh_state_ = false;
       const int64_t t1 = monotonic_ns();

@@ -4,7 +4,10 @@
 //   real-time: a fixed-rate loop (core/timing/rate_loop.h) with absolute deadlines; each tick
 //     takes the newest state; no state for state_timeout -> stale fault and damping; missed
 //     periods are skipped and counted.
-//   lockstep: one command per state received, sent as soon as the state arrives.
+//   lockstep: one command per state received, sent as soon as the state arrives. A state
+//     received again (the robot re-sends it when the answer was lost) gets the same command
+//     again, re-stamped with a new seq, without a new tick; an older state arriving late (a
+//     duplicate) is ignored. So a lost, duplicated or late message changes nothing in the run.
 // Messages are encoded into preallocated buffers: the loop itself does not allocate.
 #include <evoloco/controller_status_t.hpp>
 #include <evoloco/policy_select_t.hpp>
@@ -22,11 +25,12 @@ namespace evoloco {
 struct ControllerNodeOptions {
   enum class Mode { kRealTime, kLockstep };
   Mode mode = Mode::kRealTime;
-  double state_timeout_s = 0.05;  // no fresh state for this long: fault, damping
-  double status_rate_hz = 10;     // CONTROLLER_STATUS
-  int reference_every = 10;       // SRBD_REFERENCE every N ticks (0: never)
-  double duration_s = 0;          // s, then exit; 0: until a signal
-  double timing_warmup_s = 1.0;   // s after the first state before ticks enter TickTimes
+  double state_timeout_s = 0.02;          // real-time: no fresh state for this long: fault, damping
+  double lockstep_state_timeout_s = 2.0;  // lockstep: the same (the robot re-sends meanwhile)
+  double status_rate_hz = 10;             // CONTROLLER_STATUS
+  int reference_every = 10;               // SRBD_REFERENCE every N ticks (0: never)
+  double duration_s = 0;                  // s, then exit; 0: until a signal
+  double timing_warmup_s = 1.0;           // s after the first state before ticks enter TickTimes
 };
 
 // Per-tick timing over the whole run after the warm-up (histograms: no allocation per tick).
@@ -51,6 +55,8 @@ class ControllerNode {
   ControllerNode(Controller& controller, LcmBus& bus, const ControllerNodeOptions& options);
   int run(const volatile std::sig_atomic_t& stop);
   const TickTimes& tick_times() const { return times_; }
+  int64_t lockstep_resends() const { return lockstep_resends_; }
+  int64_t lockstep_late_states() const { return lockstep_late_; }
 
  private:
   void on_state(const lcm::ReceiveBuffer& rb);
@@ -69,9 +75,12 @@ class ControllerNode {
   robot_state_t state_;      // newest state (decoded in place)
   joint_command_t command_;  // the command as sent
   bool have_state_ = false;
-  bool fresh_state_ = false;     // a state arrived since the last tick
-  int64_t state_recv_ns_ = 0;    // CLOCK_MONOTONIC when it arrived
-  std::vector<uint8_t> buffer_;  // encode buffer, sized once
+  bool fresh_state_ = false;      // a state arrived since the last tick
+  int64_t state_recv_ns_ = 0;     // CLOCK_MONOTONIC when it arrived
+  int64_t answered_seq_ = -1;     // lockstep: seq of the state the last tick answered
+  int64_t lockstep_resends_ = 0;  // lockstep: commands re-sent for a state received again
+  int64_t lockstep_late_ = 0;     // lockstep: late (older) states ignored
+  std::vector<uint8_t> buffer_;   // encode buffer, sized once
   int8_t last_mode_ = -1;
   int64_t last_status_ns_ = 0;
   int64_t ticks_ = 0;

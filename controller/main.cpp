@@ -28,8 +28,11 @@ int main(int argc, char** argv) {
         "archive file to load at start; empty: wait for EVOLOCO_ARCHIVE on the bus")(
         "control.mode", po::value<std::string>()->default_value("real-time"),
         "real-time (fixed-rate loop) or lockstep (one command per state)")(
-        "control.state_timeout_ms", po::value<double>()->default_value(50),
-        "ms without a robot state -> stale-state fault and damping")(
+        "control.state_timeout_ms", po::value<double>()->default_value(20),
+        "ms without a robot state -> stale-state fault and damping (real-time mode)")(
+        "control.lockstep_state_timeout_ms", po::value<double>()->default_value(2000),
+        "lockstep mode: ms without a robot state -> stale-state fault and damping (the robot "
+        "re-sends a state it has no answer to; keep this above its lockstep.resend_ms)")(
         "control.status_rate", po::value<double>()->default_value(10), "Hz, CONTROLLER_STATUS")(
         "control.reference_every", po::value<int>()->default_value(10),
         "publish SRBD_REFERENCE every N ticks while walking (0: never)")(
@@ -60,6 +63,8 @@ int main(int argc, char** argv) {
       cfg.fail("control.mode", "must be real-time or lockstep");
     node.state_timeout_s =
         cfg.get_in_range<double>("control.state_timeout_ms", 1.0, 60000.0) * 1e-3;
+    node.lockstep_state_timeout_s =
+        cfg.get_in_range<double>("control.lockstep_state_timeout_ms", 1.0, 3600000.0) * 1e-3;
     node.status_rate_hz = cfg.get_in_range<double>("control.status_rate", 0.1, 1000.0);
     node.reference_every = cfg.get_in_range<int>("control.reference_every", 0, 1000000);
     node.duration_s = cfg.get_in_range<double>("control.duration", 0.0, 1e9);
@@ -96,6 +101,13 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "evoloco-controller: stopped (%ld ticks, %ld overruns)\n",
                  static_cast<long>(controller.status().ticks),
                  static_cast<long>(controller.status().overruns));
+    if (node.mode == evoloco::ControllerNodeOptions::Mode::kLockstep) {
+      std::fprintf(stderr,
+                   "evoloco-controller: lockstep: %ld commands re-sent for states received again, "
+                   "%ld late states ignored\n",
+                   static_cast<long>(n.lockstep_resends()),
+                   static_cast<long>(n.lockstep_late_states()));
+    }
     std::fprintf(stderr, "evoloco-controller: timing after %.1f s warm-up: %s\n",
                  node.timing_warmup_s, n.tick_times().summary().c_str());
     if (!report_file.empty()) {

@@ -35,6 +35,12 @@ SimNode::SimNode(Simulator& sim, LcmBus& bus, const NodeOptions& options)
 
 void SimNode::on_command(const joint_command_t& cmd) {
   ++commands_;
+  if (options_.mode == NodeOptions::Mode::kLockstep && cmd.state_seq != awaited_seq_) {
+    // A late or duplicated answer to a state already stepped past: applying it would replace
+    // the answer to the awaited state and make the run depend on the network.
+    ++late_answers_;
+    return;
+  }
   const CommandVerdict v = options_.mode == NodeOptions::Mode::kRealTime
                                ? sim_.set_command(cmd, monotonic_ns() / 1000)
                                : sim_.set_command(cmd);
@@ -130,7 +136,7 @@ void SimNode::report(const char* when) const {
                "%s: %s: %s mode, %lld steps, sim %.3f s in wall %.3f s, real-time factor %.3f, "
                "late steps %lld (max %.3f ms late), skipped periods %lld; commands %lld "
                "(%lld accepted; rejected stale %d, out of order %d, non-finite %d, size %d, "
-               "gains %d); watchdog %s%s\n",
+               "gains %d); watchdog %s%s%s\n",
                kProgram, when,
                options_.mode == NodeOptions::Mode::kRealTime ? "real-time" : "lockstep",
                static_cast<long long>(steps_), sim_s, wall_s, wall_s > 0 ? sim_s / wall_s : 0.0,
@@ -138,7 +144,12 @@ void SimNode::report(const char* when) const {
                static_cast<long long>(skipped_periods_), static_cast<long long>(commands_),
                static_cast<long long>(accepted_), s.rejected_stale, s.rejected_out_of_order,
                s.rejected_nonfinite, s.rejected_size, s.rejected_gains,
-               sim_.watchdog_tripped() ? "tripped" : "ok", sim_.fallen() ? ", FALLEN" : "");
+               sim_.watchdog_tripped() ? "tripped" : "ok", sim_.fallen() ? ", FALLEN" : "",
+               options_.mode == NodeOptions::Mode::kLockstep
+                   ? ("; lockstep: " + std::to_string(resends_) + " states re-sent, " +
+                      std::to_string(late_answers_) + " late answers ignored")
+                         .c_str()
+                   : "");
 }
 
 int SimNode::run(const volatile std::sig_atomic_t& stop) {
@@ -237,6 +248,7 @@ int SimNode::run_lockstep(const volatile std::sig_atomic_t& stop) {
     if (now - sent_at >= resend_ns) {
       publish_state();  // re-send: a late subscriber or a lost datagram
       sent_at = now;
+      ++resends_;
     }
   }
   return 0;

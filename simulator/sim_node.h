@@ -6,8 +6,9 @@
 //     on the wall clock. Reports its real-time factor and late steps to stderr.
 //   lockstep: publishes state k and steps only once a command answering k (state_seq == k,
 //     accepted or not) has arrived; the state is re-sent every resend period while waiting and
-//     the run ends with an error after the timeout (or keeps waiting, by config). Deterministic
-//     under any load; the watchdog runs on simulated time.
+//     the run ends with an error after the timeout (or keeps waiting, by config). Commands
+//     answering another state (late, duplicated) are ignored and counted. Deterministic under
+//     any load and any loss, duplication or delay; the watchdog runs on simulated time.
 #include <evoloco/sim_control_t.hpp>
 
 #include <csignal>
@@ -66,6 +67,8 @@ class SimNode {
   int64_t commands_ = 0;
   int64_t accepted_ = 0;
   int64_t published_ = 0;
+  int64_t late_answers_ = 0;  // lockstep: commands answering another state than the awaited one
+  int64_t resends_ = 0;       // lockstep: the awaited state published again
   // Real-time figures.
   int64_t start_wall_ns_ = 0;
   double start_sim_s_ = 0;

@@ -1,6 +1,6 @@
 # tools: programs around the stack (conformance checker for robot processes, the launcher,
-# the timing benchmark).
-foreach(tool robot_check launch timing)
+# the timing benchmark, the fault relay and benchmark).
+foreach(tool robot_check launch timing faults)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${tool}/CMakeLists.txt)
     add_subdirectory(${tool})
   endif()

@@ -2,7 +2,8 @@
 
 #include <fcntl.h>
 #include <poll.h>
-#include <spawn.h>
+#include <signal.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <time.h>
 #include <unistd.h>
@@ -10,8 +11,6 @@
 #include <algorithm>
 #include <cerrno>
 #include <cstring>
-
-extern char** environ;
 
 namespace evoloco {
 
@@ -81,29 +80,58 @@ bool Supervisor::spawn(Child& c) {
     std::fprintf(stderr, "%s: %s: pipe: %s\n", kProgram, c.spec.name.c_str(), std::strerror(errno));
     return false;
   }
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
-  posix_spawn_file_actions_adddup2(&actions, fds[1], 1);
-  posix_spawn_file_actions_adddup2(&actions, fds[1], 2);
-  posix_spawnattr_t attr;
-  posix_spawnattr_init(&attr);
-  posix_spawnattr_setpgroup(&attr, 0);  // own group: Ctrl-C reaches only the launcher
-  sigset_t defaults;
-  sigemptyset(&defaults);
-  sigaddset(&defaults, SIGINT);
-  sigaddset(&defaults, SIGTERM);
-  sigaddset(&defaults, SIGPIPE);
-  posix_spawnattr_setsigdefault(&attr, &defaults);
-  posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETPGROUP | POSIX_SPAWN_SETSIGDEF);
+  // An error pipe that exec closes: the child reports a failed exec through it.
+  int err_fds[2];
+  if (pipe2(err_fds, O_CLOEXEC) != 0) {
+    std::fprintf(stderr, "%s: %s: pipe: %s\n", kProgram, c.spec.name.c_str(), std::strerror(errno));
+    close(fds[0]);
+    close(fds[1]);
+    return false;
+  }
   std::vector<char*> argv;
   for (auto& a : c.spec.argv) argv.push_back(a.data());
   argv.push_back(nullptr);
-  pid_t pid = -1;
-  const int err = posix_spawn(&pid, argv[0], &actions, &attr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  posix_spawnattr_destroy(&attr);
+  const pid_t parent = getpid();
+  // fork + exec instead of posix_spawn: only the child can ask for PR_SET_PDEATHSIG. Between
+  // fork and exec only async-signal-safe calls.
+  const pid_t pid = fork();
+  if (pid == 0) {
+    setpgid(0, 0);  // own group: Ctrl-C reaches only the launcher
+    // A launcher that dies (even by SIGKILL) takes its children with it: SIGTERM, so they
+    // still stop cleanly (the logger closes its log). If it died before this line, exit now.
+    prctl(PR_SET_PDEATHSIG, SIGTERM);
+    if (getppid() != parent) _exit(127);
+    struct sigaction dfl {};
+    dfl.sa_handler = SIG_DFL;
+    for (const int sig : {SIGINT, SIGTERM, SIGPIPE, SIGUSR1}) sigaction(sig, &dfl, nullptr);
+    sigset_t none;
+    sigemptyset(&none);
+    sigprocmask(SIG_SETMASK, &none, nullptr);
+    const int null_fd = open("/dev/null", O_RDONLY);
+    if (null_fd >= 0) dup2(null_fd, 0);
+    dup2(fds[1], 1);
+    dup2(fds[1], 2);
+    execv(argv[0], argv.data());
+    const int e = errno;
+    [[maybe_unused]] const ssize_t n = write(err_fds[1], &e, sizeof e);
+    _exit(127);
+  }
   close(fds[1]);
+  close(err_fds[1]);
+  int err = pid < 0 ? errno : 0;
+  if (pid > 0) {
+    // Also set the group from this side: no race with a kill(-pid) right after the spawn.
+    setpgid(pid, pid);
+    int child_errno = 0;
+    ssize_t n;
+    while ((n = read(err_fds[0], &child_errno, sizeof child_errno)) < 0 && errno == EINTR) {
+    }
+    if (n == static_cast<ssize_t>(sizeof child_errno)) {
+      err = child_errno;
+      waitpid(pid, nullptr, 0);
+    }
+  }
+  close(err_fds[0]);
   if (err != 0) {
     close(fds[0]);
     std::fprintf(stderr, "%s: %s: cannot start '%s': %s\n", kProgram, c.spec.name.c_str(), argv[0],

@@ -3,7 +3,8 @@
 // all of them on request (SIGINT/SIGTERM to the launcher) or when one exits, or restarts the one
 // that exited, as its spec says. Each child runs in its own process group (so a terminal's
 // Ctrl-C reaches only the launcher, which then stops the children in order: SIGTERM to each
-// group, SIGKILL after the grace period).
+// group, SIGKILL after the grace period), and gets SIGTERM when the launcher dies, even of
+// SIGKILL (PR_SET_PDEATHSIG), so no child outlives it.
 //
 //   Supervisor sup({.grace_s = 2});
 //   sup.add({.name = "simulator", .argv = {"build/bin/evoloco-simulator"}});

@@ -1,5 +1,7 @@
 #include "tools/timing/stack_probe.h"
 
+#include <algorithm>
+
 #include "core/timing/rate_loop.h"
 
 namespace evoloco {
@@ -51,12 +53,19 @@ void StackProbe::set_recording(bool on) {
     f_.first_ns = monotonic_ns();
     rejections_at_start_ = rejections();
     last_command_ns_ = -1;
+    f_.start_xy_m[0] = f_.end_xy_m[0] = state_.base_pos_world[0];
+    f_.start_xy_m[1] = f_.end_xy_m[1] = state_.base_pos_world[1];
   }
   if (!on && recording_) {
     f_.last_ns = monotonic_ns();
     f_.rejected_commands = rejections() - rejections_at_start_;
   }
   recording_ = on;
+}
+
+void StackProbe::arm_detection(int64_t t_ns) {
+  detect_from_ns_ = t_ns;
+  watchdog_seen_ns_ = stale_seen_ns_ = -1;
 }
 
 void StackProbe::on_state(const lcm::ReceiveBuffer& rb) {
@@ -78,7 +87,17 @@ void StackProbe::on_state(const lcm::ReceiveBuffer& rb) {
     }
     if (state_.flags & robot_state_t::FLAG_WATCHDOG) ++f_.watchdog_states;
     if (state_.flags & robot_state_t::FLAG_FALLEN) ++f_.fallen_states;
+    if ((state_.flags & robot_state_t::FLAG_WATCHDOG) && !watchdog_before_) ++f_.watchdog_trips;
+    if ((state_.flags & robot_state_t::FLAG_FALLEN) && !fallen_before_) ++f_.falls;
+    f_.min_base_z_m = std::min(f_.min_base_z_m, state_.base_pos_world[2]);
+    f_.end_xy_m[0] = state_.base_pos_world[0];
+    f_.end_xy_m[1] = state_.base_pos_world[1];
   }
+  watchdog_before_ = (state_.flags & robot_state_t::FLAG_WATCHDOG) != 0;
+  fallen_before_ = (state_.flags & robot_state_t::FLAG_FALLEN) != 0;
+  if (watchdog_before_ && detect_from_ns_ >= 0 && now >= detect_from_ns_ && watchdog_seen_ns_ < 0)
+    watchdog_seen_ns_ = now;
+  last_state_ns_ = now;
   last_state_seq_ = state_.seq;
 }
 
@@ -115,6 +134,12 @@ void StackProbe::on_status(const lcm::ReceiveBuffer& rb) {
     return;
   }
   mode_ = status_.mode;
+  const int64_t now = monotonic_ns();
+  const bool stale = (status_.faults & controller_status_t::FAULT_STALE_STATE) != 0;
+  if (stale && detect_from_ns_ >= 0 && now >= detect_from_ns_ && stale_seen_ns_ < 0)
+    stale_seen_ns_ = now;
+  if (recording_ && stale && !stale_before_) ++f_.stale_faults;
+  stale_before_ = stale;
   if (recording_) {
     ++f_.statuses;
     // The first fault's text: the latched one (later texts may be refusals that follow it).

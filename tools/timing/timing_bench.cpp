@@ -1,9 +1,11 @@
 #include "tools/timing/timing_bench.h"
 
 #include <sched.h>
+#include <signal.h>
 #include <sys/utsname.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -64,6 +66,13 @@ void send_select(LcmBus& bus, int8_t command, double heading_deg) {
     m.utime = wall_utime();
     bus.publish("POLICY_SELECT", m);
   }
+}
+
+std::string read_text_file(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  std::ostringstream o;
+  o << in.rdbuf();
+  return o.str();
 }
 
 std::string fmt(double v, int precision = 0) {
@@ -133,6 +142,7 @@ PhaseResult run_phase(const BenchOptions& o, const std::string& name, int load_w
   PhaseResult r;
   r.name = name;
   r.load_workers = load_workers;
+  r.relay = o.relay;
   r.loadavg_start = read_loadavg();
   std::filesystem::create_directories(o.work_dir);
   std::string tag = name;
@@ -189,6 +199,24 @@ PhaseResult run_phase(const BenchOptions& o, const std::string& name, int load_w
     ctrl_args.push_back("--archive");
     ctrl_args.push_back(o.archive);
   }
+  std::unique_ptr<ChildProcess> relay;
+  const auto relay_log = o.work_dir / (tag + "-relay.log");
+  if (o.relay) {
+    std::vector<std::string> relay_args{(o.bin_dir / "evoloco-lcm-relay").string(),
+                                        "--robot-url",
+                                        o.robot_url,
+                                        "--control-url",
+                                        o.url,
+                                        "--lcm.channel_suffix",
+                                        o.channel_suffix,
+                                        "--fifo-priority",
+                                        prio};
+    relay_args.insert(relay_args.end(), o.relay_args.begin(), o.relay_args.end());
+    relay = std::make_unique<ChildProcess>(relay_args, relay_log);
+    for (size_t i = 0; i < sim_args.size(); ++i)
+      if (sim_args[i] == "--lcm.url") sim_args[i + 1] = o.robot_url;
+  }
+  sim_args.insert(sim_args.end(), o.simulator_args.begin(), o.simulator_args.end());
   ChildProcess sim(sim_args, sim_log);
   if (o.simulator_cpu >= 0) {
     cpu_set_t set;
@@ -198,10 +226,18 @@ PhaseResult run_phase(const BenchOptions& o, const std::string& name, int load_w
   }
   ChildProcess ctrl(ctrl_args, ctrl_log);
 
+  const auto stop_relay = [&] {
+    if (!relay) return;
+    r.relay_exit = relay->stop();
+    std::string text = read_text_file(relay_log);
+    const size_t at = text.rfind("evoloco-lcm-relay: exit");
+    r.relay_summary = at == std::string::npos ? text : text.substr(at);
+  };
   const auto fail = [&](const std::string& why) {
     r.error = why + logs;
     r.controller_exit = ctrl.stop();
     r.simulator_exit = sim.stop();
+    stop_relay();
     r.loadavg_end = read_loadavg();
     return r;
   };
@@ -221,10 +257,21 @@ PhaseResult run_phase(const BenchOptions& o, const std::string& name, int load_w
   double last_x = 0, last_y = 0;
   int64_t last_pos_ns = 0;
   int64_t last_stand_ns = 0;
+  int64_t blackout_ns = -1;
   while (monotonic_ns() < measure_to) {
     probe.spin(2);
     const int64_t now = monotonic_ns();
-    if (ctrl.poll() || sim.poll()) return fail("a process exited during the run");
+    if (ctrl.poll() || sim.poll() || (relay && relay->poll()))
+      return fail("a process exited during the run");
+    if (relay && o.blackout_at_s >= 0 && blackout_ns < 0 &&
+        now >= measure_from + static_cast<int64_t>(o.blackout_at_s * 1e9)) {
+      blackout_ns = monotonic_ns();
+      probe.arm_detection(blackout_ns);
+      kill(relay->pid(), SIGUSR1);
+    }
+    if (blackout_ns >= 0 && probe.stale_seen_ns() >= 0 &&
+        probe.mode() == controller_status_t::MODE_STAND)
+      r.stood_again = true;
     if (!probe.recording() && now >= measure_from) {
       if (probe.mode() < 0) return fail("no CONTROLLER_STATUS by the end of the warm-up");
       probe.set_recording(true);
@@ -258,10 +305,18 @@ PhaseResult run_phase(const BenchOptions& o, const std::string& name, int load_w
     }
   }
   probe.set_recording(false);
+  if (blackout_ns >= 0) {
+    if (probe.watchdog_seen_ns() >= 0)
+      r.blackout_watchdog_ms = (probe.watchdog_seen_ns() - blackout_ns) * 1e-6;
+    if (probe.stale_seen_ns() >= 0)
+      r.blackout_stale_ms = (probe.stale_seen_ns() - blackout_ns) * 1e-6;
+  }
   r.controller_exit = ctrl.stop();
   r.simulator_exit = sim.stop();
+  stop_relay();
   r.loadavg_end = read_loadavg();
   r.probe = probe.figures();
+  if (r.probe.statuses > 0) r.status_overruns = probe.status().overruns;
   r.latency_us = summarize(r.probe.latency_us);
   r.command_period_us = summarize(r.probe.command_period_us);
   r.controller = read_report(report);
@@ -330,6 +385,37 @@ std::string results_table(const std::vector<PhaseResult>& phases) {
   });
   row("base path walked in the window (m)",
       [](const PhaseResult& p) { return fmt(p.walked_m, 2); });
+  row("robot: watchdog trips / falls", [](const PhaseResult& p) {
+    return std::to_string(p.probe.watchdog_trips) + " / " + std::to_string(p.probe.falls);
+  });
+  row("controller: stale-state faults",
+      [](const PhaseResult& p) { return std::to_string(p.probe.stale_faults); });
+  row("lowest trunk height (m)", [](const PhaseResult& p) {
+    return p.probe.states ? fmt(p.probe.min_base_z_m, 3) : std::string("-");
+  });
+  row("trunk drift, window start to end (m)", [](const PhaseResult& p) {
+    return fmt(std::hypot(p.probe.end_xy_m[0] - p.probe.start_xy_m[0],
+                          p.probe.end_xy_m[1] - p.probe.start_xy_m[1]),
+               3);
+  });
+  if (std::any_of(phases.begin(), phases.end(), [](const PhaseResult& p) { return p.relay; })) {
+    row("survived (no fall, no tilt/low-base fault)", [](const PhaseResult& p) {
+      const int32_t hard = int32_t{controller_status_t::FAULT_TILT} +
+                           controller_status_t::FAULT_LOW_BASE + controller_status_t::FAULT_ROBOT;
+      return p.fell() || (p.probe.faults & hard) ? std::string("FELL") : std::string("yes");
+    });
+  }
+  if (std::any_of(phases.begin(), phases.end(), [](const PhaseResult& p) {
+        return p.blackout_stale_ms >= 0 || p.blackout_watchdog_ms >= 0;
+      })) {
+    row("blackout: watchdog / stale fault seen after (ms)", [](const PhaseResult& p) {
+      const auto ms = [](double v) { return v < 0 ? std::string("not seen") : fmt(v, 1); };
+      return ms(p.blackout_watchdog_ms) + " / " + ms(p.blackout_stale_ms);
+    });
+    row("blackout: stood again on request", [](const PhaseResult& p) {
+      return p.stood_again ? std::string("yes") : std::string("no");
+    });
+  }
   std::ostringstream o;
   o << "| figure |";
   for (const auto& p : phases) o << " " << p.name << " |";
@@ -395,9 +481,19 @@ std::string results_json(const std::vector<PhaseResult>& phases, const std::stri
       << ",\n        \"rejected_commands\": " << f.rejected_commands
       << ", \"watchdog_states\": " << f.watchdog_states
       << ", \"fallen_states\": " << f.fallen_states
+      << ",\n        \"watchdog_trips\": " << f.watchdog_trips << ", \"falls\": " << f.falls
+      << ", \"stale_faults\": " << f.stale_faults
+      << ", \"min_base_z_m\": " << json_number(f.states ? f.min_base_z_m : NAN) << ", \"drift_m\": "
+      << json_number(std::hypot(f.end_xy_m[0] - f.start_xy_m[0], f.end_xy_m[1] - f.start_xy_m[1]))
       << ",\n        \"controller_faults\": " << f.faults
       << ", \"fault_text\": " << json_string(f.fault_text)
       << "\n      },\n      \"walked_m\": " << json_number(p.walked_m)
+      << ",\n      \"relay\": " << (p.relay ? "true" : "false")
+      << ", \"relay_exit\": " << p.relay_exit
+      << ", \"relay_summary\": " << json_string(p.relay_summary)
+      << ",\n      \"blackout_watchdog_ms\": " << json_number(p.blackout_watchdog_ms)
+      << ", \"blackout_stale_ms\": " << json_number(p.blackout_stale_ms)
+      << ", \"stood_again\": " << (p.stood_again ? "true" : "false")
       << ",\n      \"controller_exit\": " << p.controller_exit
       << ", \"simulator_exit\": " << p.simulator_exit << "\n    }";
   }

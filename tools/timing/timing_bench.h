@@ -31,8 +31,17 @@ struct BenchOptions {
   int controller_cpu = 1;  // -1: any
   // ms without a state before the controller faults and damps (its default; a test may allow
   // more, so that a stalled machine cannot end the run in damping).
-  double state_timeout_ms = 50;
+  double state_timeout_ms = 20;
   int simulator_cpu = 0;  // -1: any
+  // Network faults (tools/faults/lcm_relay.h): with relay on, the simulator speaks on
+  // robot_url and evoloco-lcm-relay (in bin_dir) joins it to url, with these extra arguments
+  // (e.g. {"--loss-pct", "5"}).
+  bool relay = false;
+  std::string robot_url = "udpm://239.255.76.68:7668?ttl=0";
+  std::vector<std::string> relay_args;
+  double blackout_at_s =
+      -1;  // s into the measurement: SIGUSR1 to the relay (a blackout); < 0: none
+  std::vector<std::string> simulator_args;  // appended to the simulator's command line
 };
 
 struct PhaseResult {
@@ -45,7 +54,16 @@ struct PhaseResult {
   std::string simulator_scheduling;  // as seen from outside: "SCHED_FIFO 80, CPU 0"
   int controller_exit = -1, simulator_exit = -1;
   double walked_m = 0;  // base path length in the window (0 when standing)
-  std::string error;    // non-empty: the phase failed (text says why and where the logs are)
+  // With a blackout: ms from the SIGUSR1 to the first watchdog state / stale-state status at
+  // the probe (-1: not seen), and whether the controller stood again afterwards (on request).
+  double blackout_watchdog_ms = -1, blackout_stale_ms = -1;
+  bool stood_again = false;
+  int64_t status_overruns = -1;  // overruns in the last CONTROLLER_STATUS seen (since start)
+  bool relay = false;            // run through evoloco-lcm-relay
+  int relay_exit = -1;
+  std::string relay_summary;  // the relay's counters at exit
+  bool fell() const { return probe.falls > 0; }
+  std::string error;  // non-empty: the phase failed (text says why and where the logs are)
 
   double number(const std::string& controller_key) const;  // NaN when missing
   bool ok() const { return error.empty(); }
