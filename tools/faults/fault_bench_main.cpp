@@ -55,6 +55,8 @@ int main(int argc, char** argv) {
         "fifo-priority", po::value<int>()->default_value(80),
         "SCHED_FIFO priority of simulator, controller, relay (0: none)")(
         "walk-s", po::value<double>()->default_value(2), "kill matrix: s walked before each kill")(
+        "simulator-args", po::value<std::string>()->default_value(""),
+        "network matrix: extra simulator options, e.g. \"--safety.max_state_age 30\"")(
         "json", po::value<std::string>()->default_value("out/faults/faults.json"),
         "JSON file of the results")(
         "lcm.url", po::value<std::string>()->default_value(evoloco::kDefaultLcmUrl),
@@ -98,6 +100,10 @@ int main(int argc, char** argv) {
       o.fifo_priority = fifo;
       o.lock_memory = fifo > 0;
       o.relay = true;
+      {
+        std::istringstream in(cfg.get<std::string>("simulator-args"));
+        for (std::string w; in >> w;) o.simulator_args.push_back(w);
+      }
       o.headings_deg = {0, 90, 180, -90};
       o.heading_s = 5;
       const std::string seed = std::to_string(cfg.get<uint64_t>("seed"));

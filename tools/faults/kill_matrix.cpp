@@ -114,23 +114,29 @@ KillRun run_kill_matrix(const KillOptions& o) {
   const auto spin_for = [&](double s) {
     spin_until([] { return false; }, static_cast<int64_t>(s * 1e9));
   };
-  // Stand up (asking again every 2 s), then walk heading 0 for walk_s.
+  // Stand up and walk heading 0 (asking again every 2 s, whatever happens meanwhile: a fault
+  // during the stand-up, a request lost to a controller still starting), then walk for walk_s.
   const auto stand_and_walk = [&] {
     const int64_t end = monotonic_ns() + step_ns;
     int64_t last_ask = 0;
-    while (probe.mode() != controller_status_t::MODE_STAND) {
-      if (monotonic_ns() > end) return false;
-      if (monotonic_ns() - last_ask > 2'000'000'000) {
+    while (monotonic_ns() < end) {
+      probe.spin(2);
+      const int8_t mode = probe.mode();
+      if (mode == controller_status_t::MODE_WALK) {
+        spin_for(o.walk_s);
+        if (probe.mode() == controller_status_t::MODE_WALK) return true;
+        continue;
+      }
+      if (monotonic_ns() - last_ask < 2'000'000'000) continue;
+      if (mode == controller_status_t::MODE_STAND) {
+        send_select(bus, policy_select_t::COMMAND_WALK, 0);
+        last_ask = monotonic_ns();
+      } else if (mode != controller_status_t::MODE_STAND_UP) {
         send_select(bus, policy_select_t::COMMAND_STAND, 0);
         last_ask = monotonic_ns();
       }
-      probe.spin(2);
     }
-    send_select(bus, policy_select_t::COMMAND_WALK, 0);
-    if (!spin_until([&] { return probe.mode() == controller_status_t::MODE_WALK; }, step_ns))
-      return false;
-    spin_for(o.walk_s);
-    return probe.mode() == controller_status_t::MODE_WALK;
+    return false;
   };
 
   // Start-up: a state and a status, then stand and walk.
@@ -237,9 +243,13 @@ KillRun run_kill_matrix(const KillOptions& o) {
       r.walked_again = probe.mode() == controller_status_t::MODE_WALK;
       if (!r.walked_again) r.walked_again = stand_and_walk();
     } else if (r.restarted) {
-      // A new robot or controller: wait for its first message, then stand and walk on request.
+      // A new robot or controller: wait for its first message (a new controller starts in
+      // IDLE; the last status seen is the dead one's), then stand and walk on request.
       const int64_t t_restart = monotonic_ns();
-      spin_until([&] { return probe.last_state_ns() > t_restart; }, step_ns);
+      if (target == "controller")
+        spin_until([&] { return probe.mode() == controller_status_t::MODE_IDLE; }, step_ns);
+      else
+        spin_until([&] { return probe.last_state_ns() > t_restart; }, step_ns);
       r.walked_again = stand_and_walk();
     }
     run.results.push_back(r);

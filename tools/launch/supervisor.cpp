@@ -103,7 +103,12 @@ bool Supervisor::spawn(Child& c) {
     if (getppid() != parent) _exit(127);
     struct sigaction dfl {};
     dfl.sa_handler = SIG_DFL;
-    for (const int sig : {SIGINT, SIGTERM, SIGPIPE, SIGUSR1}) sigaction(sig, &dfl, nullptr);
+    for (const int sig : {SIGINT, SIGTERM, SIGUSR1}) sigaction(sig, &dfl, nullptr);
+    // Output goes to the launcher's pipe: once the launcher is gone a write must fail (EPIPE),
+    // not kill the process before it has stopped cleanly (the logger closing its log).
+    struct sigaction ign {};
+    ign.sa_handler = SIG_IGN;
+    sigaction(SIGPIPE, &ign, nullptr);
     sigset_t none;
     sigemptyset(&none);
     sigprocmask(SIG_SETMASK, &none, nullptr);

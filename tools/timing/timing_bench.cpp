@@ -156,6 +156,14 @@ PhaseResult run_phase(const BenchOptions& o, const std::string& name, int load_w
 
   LcmBus bus({o.url, o.channel_suffix});
   StackProbe probe(bus, static_cast<size_t>(o.duration_s * 1000 * 1.2 + 1000));
+  // Through the relay, the robot's own side too: a blackout also hides the states that carry
+  // FLAG_WATCHDOG from the control side, so the robot's damping is timed where it happens.
+  std::unique_ptr<LcmBus> robot_bus;
+  std::unique_ptr<StackProbe> robot_probe;
+  if (o.relay) {
+    robot_bus = std::make_unique<LcmBus>(BusOptions{o.robot_url, o.channel_suffix});
+    robot_probe = std::make_unique<StackProbe>(*robot_bus, 1000);
+  }
   const auto load = std::make_unique<CpuLoad>(load_workers);
 
   const std::string prio = std::to_string(o.fifo_priority);
@@ -260,6 +268,7 @@ PhaseResult run_phase(const BenchOptions& o, const std::string& name, int load_w
   int64_t blackout_ns = -1;
   while (monotonic_ns() < measure_to) {
     probe.spin(2);
+    if (robot_probe) robot_probe->spin(0);
     const int64_t now = monotonic_ns();
     if (ctrl.poll() || sim.poll() || (relay && relay->poll()))
       return fail("a process exited during the run");
@@ -267,6 +276,7 @@ PhaseResult run_phase(const BenchOptions& o, const std::string& name, int load_w
         now >= measure_from + static_cast<int64_t>(o.blackout_at_s * 1e9)) {
       blackout_ns = monotonic_ns();
       probe.arm_detection(blackout_ns);
+      robot_probe->arm_detection(blackout_ns);
       kill(relay->pid(), SIGUSR1);
     }
     if (blackout_ns >= 0 && probe.stale_seen_ns() >= 0 &&
@@ -306,8 +316,8 @@ PhaseResult run_phase(const BenchOptions& o, const std::string& name, int load_w
   }
   probe.set_recording(false);
   if (blackout_ns >= 0) {
-    if (probe.watchdog_seen_ns() >= 0)
-      r.blackout_watchdog_ms = (probe.watchdog_seen_ns() - blackout_ns) * 1e-6;
+    if (robot_probe->watchdog_seen_ns() >= 0)
+      r.blackout_watchdog_ms = (robot_probe->watchdog_seen_ns() - blackout_ns) * 1e-6;
     if (probe.stale_seen_ns() >= 0)
       r.blackout_stale_ms = (probe.stale_seen_ns() - blackout_ns) * 1e-6;
   }
@@ -408,10 +418,11 @@ std::string results_table(const std::vector<PhaseResult>& phases) {
   if (std::any_of(phases.begin(), phases.end(), [](const PhaseResult& p) {
         return p.blackout_stale_ms >= 0 || p.blackout_watchdog_ms >= 0;
       })) {
-    row("blackout: watchdog / stale fault seen after (ms)", [](const PhaseResult& p) {
-      const auto ms = [](double v) { return v < 0 ? std::string("not seen") : fmt(v, 1); };
-      return ms(p.blackout_watchdog_ms) + " / " + ms(p.blackout_stale_ms);
-    });
+    row("blackout: robot watchdog (robot side) / stale fault (controller side) after (ms)",
+        [](const PhaseResult& p) {
+          const auto ms = [](double v) { return v < 0 ? std::string("not seen") : fmt(v, 1); };
+          return ms(p.blackout_watchdog_ms) + " / " + ms(p.blackout_stale_ms);
+        });
     row("blackout: stood again on request", [](const PhaseResult& p) {
       return p.stood_again ? std::string("yes") : std::string("no");
     });

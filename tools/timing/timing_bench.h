@@ -54,8 +54,9 @@ struct PhaseResult {
   std::string simulator_scheduling;  // as seen from outside: "SCHED_FIFO 80, CPU 0"
   int controller_exit = -1, simulator_exit = -1;
   double walked_m = 0;  // base path length in the window (0 when standing)
-  // With a blackout: ms from the SIGUSR1 to the first watchdog state / stale-state status at
-  // the probe (-1: not seen), and whether the controller stood again afterwards (on request).
+  // With a blackout: ms from the SIGUSR1 to the first watchdog state on the robot's side of
+  // the relay / the first stale-state status on the controller's (-1: not seen), and whether
+  // the controller stood again afterwards (on request).
   double blackout_watchdog_ms = -1, blackout_stale_ms = -1;
   bool stood_again = false;
   int64_t status_overruns = -1;  // overruns in the last CONTROLLER_STATUS seen (since start)

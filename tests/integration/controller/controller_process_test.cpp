@@ -52,7 +52,10 @@ struct Stack {
                                  testing::source_path("config/controller.ini").string(),
                                  "--control.mode", mode, "--lcm.url", kUrl, "--archive",
                                  archive_file, "--control.stand_up_s", "0.5",
-                                 "--control.auto_stand", "true"},
+                                 "--control.auto_stand", "true",
+                                 // Not about the 20 ms stale timeout: a stall of this shared
+                                 // machine must not end a real-time run in damping.
+                                 "--control.state_timeout_ms", "200"},
         dir.path() / "ctrl.log");
   }
   bool wait_for(const std::function<bool()>& pred, std::chrono::milliseconds timeout) {

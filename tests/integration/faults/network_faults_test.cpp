@@ -69,8 +69,12 @@ TEST(NetworkFaults, WalksOnAtFivePercentLossOfStatesAndCommands) {
   BenchOptions o = walking(dir);
   o.relay_args = {"--loss-pct", "5", "--seed", "3"};
   // The test is about loss, not about this shared VM's stalls of tens of ms (see
-  // timing_bench_test): a longer stale timeout keeps such a stall from ending the walk.
+  // timing_bench_test; measured: a 72 ms stall under load 18 made the robot reject 46 stale
+  // commands, damp and fall): wider stale and watchdog limits on both sides keep such a stall
+  // from ending the walk. 5 % loss alone stays far inside the defaults (docs/results.md). The
+  // 20 ms limits themselves are tested by the blackout below and by the kill matrix.
   o.state_timeout_ms = 500;
+  o.simulator_args = {"--safety.watchdog_ms", "300", "--safety.max_state_age", "300"};
   const PhaseResult p = run_phase(o, "loss 5 %", 0);
   std::printf("%s\nrelay: %s\n", results_table({p}).c_str(), p.relay_summary.c_str());
   ASSERT_TRUE(p.ok()) << p.error;
