@@ -68,6 +68,15 @@ void send_select(LcmBus& bus, int8_t command, double heading_deg) {
   }
 }
 
+// The probe's URL: a udpm socket with a 4 MiB receive buffer (as the logger asks for; the
+// kernel caps it at net.core.rmem_max). The default 208 KiB hold some 100 ms of the stack's
+// traffic, and this VM has stalled a vCPU for that long: the probe then lost datagrams that
+// the stack itself had sent and received.
+std::string probe_url(const std::string& url) {
+  if (url.rfind("udpm://", 0) != 0 || url.find("recv_buf_size") != std::string::npos) return url;
+  return url + (url.find('?') == std::string::npos ? "?" : "&") + "recv_buf_size=4194304";
+}
+
 std::string read_text_file(const std::filesystem::path& file) {
   std::ifstream in(file);
   std::ostringstream o;
@@ -154,14 +163,14 @@ PhaseResult run_phase(const BenchOptions& o, const std::string& name, int load_w
   std::filesystem::remove(report);
   const std::string logs = " (logs: " + sim_log.string() + ", " + ctrl_log.string() + ")";
 
-  LcmBus bus({o.url, o.channel_suffix});
+  LcmBus bus({probe_url(o.url), o.channel_suffix});
   StackProbe probe(bus, static_cast<size_t>(o.duration_s * 1000 * 1.2 + 1000));
   // Through the relay, the robot's own side too: a blackout also hides the states that carry
   // FLAG_WATCHDOG from the control side, so the robot's damping is timed where it happens.
   std::unique_ptr<LcmBus> robot_bus;
   std::unique_ptr<StackProbe> robot_probe;
   if (o.relay) {
-    robot_bus = std::make_unique<LcmBus>(BusOptions{o.robot_url, o.channel_suffix});
+    robot_bus = std::make_unique<LcmBus>(BusOptions{probe_url(o.robot_url), o.channel_suffix});
     robot_probe = std::make_unique<StackProbe>(*robot_bus, 1000);
   }
   const auto load = std::make_unique<CpuLoad>(load_workers);

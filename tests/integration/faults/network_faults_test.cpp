@@ -8,9 +8,11 @@
 #include <evoloco/controller_status_t.hpp>
 #include <evoloco/robot_state_t.hpp>
 
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <map>
 
 #include "core/transport/lcm_bus.h"
 #include "tests/support/subprocess.h"
@@ -120,8 +122,8 @@ TEST(NetworkFaults, BlackoutOf50msDampsIsFlaggedAndStandsAgainOnRequest) {
 // nothing. So the run finishes (never hangs) and is the same trajectory as without faults.
 struct LockstepRun {
   int simulator_exit = -1;
-  double final_x = NAN, final_y = NAN, final_z = NAN;
-  int64_t final_seq = -1;
+  // Trunk position and first joint angle of every state seen (the relay loses some), by seq.
+  std::map<int64_t, std::array<double, 4>> states;
   std::string sim_log;
 };
 
@@ -132,9 +134,10 @@ LockstepRun run_lockstep(const testing::ScratchDir& dir, const std::string& tag,
       relay_args.empty() ? control_url : "udpm://239.255.76.68:7668?ttl=0";
   LcmBus bus({control_url, ""});
   LockstepRun r;
-  robot_state_t last{};
-  auto sub = bus.subscribe<robot_state_t>("ROBOT_STATE",
-                                          [&](const robot_state_t& s, int64_t) { last = s; });
+  auto sub = bus.subscribe<robot_state_t>("ROBOT_STATE", [&](const robot_state_t& s, int64_t) {
+    r.states[s.seq] = {s.base_pos_world[0], s.base_pos_world[1], s.base_pos_world[2],
+                       s.q.empty() ? NAN : s.q[0]};
+  });
   std::unique_ptr<testing::Subprocess> relay;
   if (!relay_args.empty()) {
     std::vector<std::string> a{testing::bin_path("evoloco-lcm-relay").string(), "--robot-url",
@@ -165,10 +168,6 @@ LockstepRun run_lockstep(const testing::ScratchDir& dir, const std::string& tag,
   for (int i = 0; i < 20; ++i) bus.handle_timeout_ms(5);  // the last state
   ctrl.stop();
   if (relay) relay->stop();
-  r.final_x = last.base_pos_world[0];
-  r.final_y = last.base_pos_world[1];
-  r.final_z = last.base_pos_world[2];
-  r.final_seq = last.seq;
   r.sim_log = testing::read_text(sim_log);
   return r;
 }
@@ -182,19 +181,27 @@ TEST(NetworkFaults, LockstepRecoversFromLossByResendingAndKeepsItsTrajectory) {
       run_lockstep(dir, "lossy",
                    {"--loss-pct", "10", "--duplicate-pct", "5", "--reorder-pct", "5",
                     "--reorder-ms", "2", "--seed", "5"});
-  std::printf("clean: seq %lld at (%.6f, %.6f, %.6f)\nlossy: seq %lld at (%.6f, %.6f, %.6f)\n%s",
-              static_cast<long long>(clean.final_seq), clean.final_x, clean.final_y, clean.final_z,
-              static_cast<long long>(lossy.final_seq), lossy.final_x, lossy.final_y, lossy.final_z,
-              lossy.sim_log.c_str());
+  std::printf("%s", lossy.sim_log.c_str());
   ASSERT_EQ(clean.simulator_exit, 0) << clean.sim_log;
   ASSERT_EQ(lossy.simulator_exit, 0) << "lockstep did not finish under loss:\n" << lossy.sim_log;
-  // It re-sent states (lost states or lost answers), and the run is the one without faults.
+  EXPECT_NE(clean.sim_log.find("2000 steps"), std::string::npos) << clean.sim_log;
+  EXPECT_NE(lossy.sim_log.find("2000 steps"), std::string::npos) << lossy.sim_log;
+  // It re-sent states (lost states or lost answers) ...
   EXPECT_EQ(lossy.sim_log.find("; lockstep: 0 states re-sent"), std::string::npos) << lossy.sim_log;
-  EXPECT_EQ(clean.final_seq, lossy.final_seq);
-  EXPECT_DOUBLE_EQ(clean.final_x, lossy.final_x);
-  EXPECT_DOUBLE_EQ(clean.final_y, lossy.final_y);
-  EXPECT_DOUBLE_EQ(clean.final_z, lossy.final_z);
-  EXPECT_GT(lossy.final_z, 0.35) << "standing";
+  // ... and every state both runs saw is the same, bit for bit: the run without faults.
+  int common = 0, different = 0;
+  for (const auto& [seq, v] : lossy.states) {
+    const auto it = clean.states.find(seq);
+    if (it == clean.states.end()) continue;
+    ++common;
+    if (it->second != v && different++ < 3)
+      ADD_FAILURE() << "state " << seq << " differs: z " << v[2] << " vs " << it->second[2];
+  }
+  std::printf("%d states seen in both runs, %d different\n", common, different);
+  EXPECT_GT(common, 1500);
+  EXPECT_EQ(different, 0);
+  ASSERT_TRUE(clean.states.count(2000));
+  EXPECT_GT(clean.states.at(2000)[2], 0.35) << "standing";
 }
 
 }  // namespace
