@@ -45,7 +45,10 @@ TEST(RobotCheck, TheSimulatorIsConformant) {
   ScratchDir dir("robot_check_sim");
   Subprocess sim({bin_path("evoloco-simulator").string(), "--config",
                   source_path("config/simulator.ini").string(), "--lcm.channel_suffix=_rcsim",
-                  "--sim.report_period=0"},
+                  "--sim.report_period=0",
+                  // As the demo runs it: at load 18 under SCHED_OTHER it stepped at 461 Hz and
+                  // failed the rate check (+-50 %); refused without CAP_SYS_NICE, it runs on.
+                  "--realtime.fifo_priority=80"},
                  dir.path() / "sim.txt");
   const CheckRun run = run_checker(dir, "_rcsim");
   EXPECT_EQ(run.status, 0) << run.output;
