@@ -14,4 +14,5 @@ add_dependencies(launch_test evoloco-launch evoloco-simulator evoloco-controller
 
 evoloco_add_test(hostile_traffic_test SOURCES hostile_traffic_test.cpp LIBS core
                  LABEL integration NETNS TIMEOUT 240)
-add_dependencies(hostile_traffic_test evoloco-spray evoloco-simulator evoloco-controller)
+add_dependencies(hostile_traffic_test evoloco-spray evoloco-simulator evoloco-controller
+                 evoloco-logger evoloco-log)

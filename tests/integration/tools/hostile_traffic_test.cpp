@@ -112,6 +112,12 @@ class HostileTraffic : public ::testing::Test {
     ctrl.insert(ctrl.end(), key.begin(), key.end());
     sim_ = std::make_unique<Subprocess>(sim, dir_.path() / "sim.log");
     ctrl_ = std::make_unique<Subprocess>(ctrl, dir_.path() / "ctrl.log");
+    // The logger records everything, hostile or not, and counts what does not decode.
+    logger_ = std::make_unique<Subprocess>(
+        std::vector<std::string>{testing::bin_path("evoloco-logger").string(), "--config",
+                                 testing::source_path("config/logger.ini").string(), "--lcm.url",
+                                 kUrl, "--out", (dir_.path() / "logs").string()},
+        dir_.path() / "logger.log");
   }
   bool wait_for(const std::function<bool()>& pred, std::chrono::milliseconds timeout) {
     return testing::eventually(
@@ -154,8 +160,25 @@ class HostileTraffic : public ::testing::Test {
   void stop_all() {
     EXPECT_TRUE(sim_->running()) << logs();
     EXPECT_TRUE(ctrl_->running()) << logs();
+    EXPECT_TRUE(logger_->running()) << testing::read_text(dir_.path() / "logger.log");
     EXPECT_EQ(ctrl_->stop(), 0);
     EXPECT_EQ(sim_->stop(), 0);
+    EXPECT_EQ(logger_->stop(), 0);
+    // The logger's statistics count the hostile payloads on the channels it recorded, and the
+    // log it wrote reads back whole.
+    const std::string stats = testing::read_text(dir_.path() / "logger.log");
+    EXPECT_NE(stats.find("ROBOT_COMMAND undecodable:"), std::string::npos) << stats;
+    std::vector<std::filesystem::path> files;
+    for (const auto& e : std::filesystem::recursive_directory_iterator(dir_.path() / "logs")) {
+      if (e.is_regular_file()) files.push_back(e.path());
+    }
+    ASSERT_FALSE(files.empty());
+    Subprocess reader({testing::bin_path("evoloco-log").string(), "stats", files.front().string()},
+                      dir_.path() / "log-stats.txt");
+    EXPECT_EQ(reader.wait_for(60s).value_or(-1), 0)
+        << testing::read_text(dir_.path() / "log-stats.txt");
+    EXPECT_NE(testing::read_text(dir_.path() / "log-stats.txt").find("undecodable"),
+              std::string::npos);
   }
   // Sums of the simulator's exit line "messages dropped before the simulator saw them: ...".
   std::map<std::string, int64_t> simulator_drops() const {
@@ -174,7 +197,7 @@ class HostileTraffic : public ::testing::Test {
   int64_t states_ = 0;
   double lowest_height_ = 1e9;
   bool fell_ = false;
-  std::unique_ptr<Subprocess> sim_, ctrl_;
+  std::unique_ptr<Subprocess> sim_, ctrl_, logger_;
 };
 
 TEST_F(HostileTraffic, KeyedStackRefusesAndCountsEveryKind) {
