@@ -29,3 +29,25 @@ if(EVOLOCO_BUILD_TESTS)
   find_package(GTest REQUIRED)
   find_package(benchmark QUIET)
 endif()
+
+# nlohmann-json 3.11 (header only): every JSON file the project writes or reads.
+if(NOT TARGET nlohmann_json::nlohmann_json)
+  find_package(nlohmann_json 3.11 REQUIRED)
+endif()
+
+# Open MPI (libopenmpi-dev) for the evolver over many processes: on when found (EVOLOCO_MPI),
+# a build without it runs one process as before.
+option(EVOLOCO_MPI "Build evoloco-evolver with MPI when an MPI is found" ON)
+if(EVOLOCO_MPI)
+  find_package(MPI COMPONENTS CXX)
+  if(MPI_CXX_FOUND)
+    message(STATUS "evoloco: MPI found (${MPI_CXX_LIBRARIES}): evoloco-evolver runs under mpirun")
+  else()
+    message(STATUS "evoloco: no MPI found: evoloco-evolver is built for one process")
+  endif()
+endif()
+set(EVOLOCO_HAVE_MPI OFF)
+if(EVOLOCO_MPI AND MPI_CXX_FOUND)
+  set(EVOLOCO_HAVE_MPI ON)
+endif()
+find_program(EVOLOCO_MPIRUN NAMES mpirun mpiexec)

@@ -10,30 +10,104 @@
 #include <vector>
 
 #include "core/archive/archive_file.h"
+#include "evolver/background_thread.h"
+#include "evolver/byte_buffer.h"
 
 namespace evoloco {
 
 namespace {
-constexpr const char* kMagic = "EVOLOCO-CHECKPOINT 1";
+constexpr const char* kMagic = "EVOLOCO-CHECKPOINT 2";
+constexpr const char* kMagicV1 = "EVOLOCO-CHECKPOINT 1";
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
 
 uint64_t text_hash(const std::string& s) {
   uint64_t h = 1469598103934665603ull;
   for (unsigned char ch : s) h = (h ^ ch) * 1099511628211ull;
   return h;
 }
+
+void put_candidates(ByteWriter& w, const std::vector<Candidate>& cs) {
+  w.put(static_cast<int32_t>(cs.size()));
+  for (const auto& c : cs) {
+    w.put(c.index);
+    w.put(c.eval);
+    w.put_floats(c.genome);
+  }
+}
+
+std::vector<Candidate> get_candidates(ByteReader& r, int num_params, int batch) {
+  const auto n = r.get<int32_t>();
+  if (n < 0 || n > batch) throw std::runtime_error("evolver: bad candidate count");
+  std::vector<Candidate> cs(static_cast<size_t>(n));
+  for (auto& c : cs) {
+    c.index = r.get<int32_t>();
+    if (c.index < 0 || c.index >= batch) throw std::runtime_error("evolver: bad candidate index");
+    c.eval = r.get<Evaluation>();
+    c.genome.resize(static_cast<size_t>(num_params));
+    r.get_floats(c.genome);
+  }
+  return cs;
+}
+
+// A cell's full content, so a replica becomes byte-identical to the root's archive.
+void put_cell(ByteWriter& w, int index, const Elite& e) {
+  w.put(static_cast<int32_t>(index));
+  w.put(e.fitness);
+  w.put(e.heading);
+  w.put(e.final_x);
+  w.put(e.final_y);
+  w.put(e.final_yaw);
+  w.put_floats(e.params);
+}
+
+void get_cells(ByteReader& r, MapElites& me) {
+  const auto n = r.get<int32_t>();
+  if (n < 0 || n > me.settings().num_cells) throw std::runtime_error("evolver: bad cell count");
+  for (int k = 0; k < n; ++k) {
+    const auto i = r.get<int32_t>();
+    if (i < 0 || i >= me.settings().num_cells) throw std::runtime_error("evolver: bad cell index");
+    Elite& e = me.mutable_cells()[static_cast<size_t>(i)];
+    e.filled = true;
+    e.fitness = r.get<double>();
+    e.heading = r.get<double>();
+    e.final_x = r.get<double>();
+    e.final_y = r.get<double>();
+    e.final_yaw = r.get<double>();
+    e.params.resize(static_cast<size_t>(me.num_params()));
+    r.get_floats(e.params);
+  }
+}
+
+std::vector<char> encode_cells(const MapElites& me, const std::vector<int>& cells) {
+  ByteWriter w;
+  w.put(static_cast<int32_t>(cells.size()));
+  for (int c : cells) put_cell(w, c, me.cells()[static_cast<size_t>(c)]);
+  return std::move(w.bytes());
+}
 }  // namespace
 
-EvolverRun::EvolverRun(MapElites& me, BatchEvaluator& evaluator, const RunOptions& options)
-    : me_(me), eval_(evaluator), opt_(options) {
+void EvolverRun::share(int batch, int r, int n, int& first, int& count) {
+  const int64_t b = batch;
+  first = static_cast<int>(b * r / n);
+  count = static_cast<int>(b * (r + 1) / n) - first;
+}
+
+EvolverRun::EvolverRun(MapElites& me, BatchEvaluator& evaluator, const RunOptions& options,
+                       Ranks* ranks)
+    : me_(me), eval_(evaluator), ranks_(ranks), opt_(options) {
   if (eval_.num_params() != me_.num_params()) {
     throw std::invalid_argument("evolver: evaluator and archive disagree on the parameter count");
   }
-  if (opt_.threads < 1) throw std::invalid_argument("evolver: threads must be >= 1");
-  if (opt_.threads > 1) batch_pool_ = std::make_unique<WorkerPool>(opt_.threads - 1);
-  if (opt_.resume && !opt_.checkpoint.empty()) resumed_ = load_checkpoint();
+  const bool root = !ranks_ || ranks_->is_root();
+  if (root && opt_.resume && !opt_.checkpoint.empty()) resumed_ = load_checkpoint();
 }
 
-// Text header (one "key value" per line) then the LCM-encoded archive_t of the cells.
+// Text header (one "key value" per line), the LCM-encoded archive_t of the cells, then the
+// candidates of the last evaluated batch, not yet inserted (the pipeline's state).
 void EvolverRun::save_checkpoint() const {
   if (opt_.checkpoint.empty()) return;
   // The cells travel as an archive_t whose nominal shape I-1-1 has P = (I + 1) + 2 parameters.
@@ -43,6 +117,8 @@ void EvolverRun::save_checkpoint() const {
   info.num_outputs = 1;
   info.seed = static_cast<int64_t>(opt_.seed);
   const auto bytes = encode_archive(to_archive(me_, info, 0, 0));
+  ByteWriter pending;
+  put_candidates(pending, pending_all_);
   std::ostringstream head;
   head.precision(17);
   head << kMagic << "\n"
@@ -55,7 +131,8 @@ void EvolverRun::save_checkpoint() const {
        << "wall_s " << c_.wall_s << "\n"
        << "full_coverage_s " << c_.full_coverage_s << "\n"
        << "full_coverage_evaluations " << c_.full_coverage_evaluations << "\n"
-       << "archive_bytes " << bytes.size() << "\n";
+       << "archive_bytes " << bytes.size() << "\n"
+       << "pending_bytes " << pending.bytes().size() << "\n";
   const auto tmp = opt_.checkpoint.string() + ".tmp";
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
@@ -64,8 +141,12 @@ void EvolverRun::save_checkpoint() const {
     out.write(h.data(), static_cast<std::streamsize>(h.size()));
     out.write(reinterpret_cast<const char*>(bytes.data()),
               static_cast<std::streamsize>(bytes.size()));
+    out.write(pending.bytes().data(), static_cast<std::streamsize>(pending.bytes().size()));
+    out.flush();
     if (!out) throw std::runtime_error("evolver: writing checkpoint '" + tmp + "' failed");
   }
+  // rename() replaces the old checkpoint atomically: a run killed at any moment leaves the
+  // previous or the new checkpoint, never a partial one.
   std::filesystem::rename(tmp, opt_.checkpoint);
 }
 
@@ -74,12 +155,17 @@ bool EvolverRun::load_checkpoint() {
   if (!in) return false;  // nothing to resume: a fresh run
   const std::string where = "checkpoint '" + opt_.checkpoint.string() + "': ";
   std::string line;
-  if (!std::getline(in, line) || line != kMagic) {
+  if (!std::getline(in, line) || (line != kMagic && line != kMagicV1)) {
     throw std::runtime_error(where + "not an evoloco checkpoint");
   }
+  if (line == kMagicV1) {
+    throw std::runtime_error(where +
+                             "was written by an older evolver (format 1, no pipeline state): "
+                             "start a new run in another --out");
+  }
   uint64_t seed = 0, config_hash = 0;
-  size_t nbytes = 0;
-  for (int k = 0; k < 10; ++k) {
+  size_t nbytes = 0, npending = 0;
+  for (int k = 0; k < 11; ++k) {
     std::string key;
     if (!(in >> key)) throw std::runtime_error(where + "truncated header");
     if (key == "seed")
@@ -102,6 +188,8 @@ bool EvolverRun::load_checkpoint() {
       in >> c_.full_coverage_evaluations;
     else if (key == "archive_bytes")
       in >> nbytes;
+    else if (key == "pending_bytes")
+      in >> npending;
     else
       throw std::runtime_error(where + "unknown header key '" + key + "'");
     if (!in) throw std::runtime_error(where + "bad value for '" + key + "'");
@@ -117,68 +205,238 @@ bool EvolverRun::load_checkpoint() {
   std::vector<char> bytes(nbytes);
   in.read(bytes.data(), static_cast<std::streamsize>(nbytes));
   if (static_cast<size_t>(in.gcount()) != nbytes) throw std::runtime_error(where + "truncated");
+  std::vector<char> pending(npending);
+  in.read(pending.data(), static_cast<std::streamsize>(npending));
+  if (static_cast<size_t>(in.gcount()) != npending) throw std::runtime_error(where + "truncated");
   from_archive(me_, decode_archive(bytes.data(), bytes.size(), opt_.checkpoint.string()));
+  ByteReader r(pending, where + "pending candidates");
+  pending_all_ = get_candidates(r, me_.num_params(), me_.settings().batch);
+  if (!r.done()) throw std::runtime_error(where + "trailing bytes");
   return true;
 }
 
+int EvolverRun::insert_pending(Ranks& ranks) {
+  const auto t0 = Clock::now();
+  const size_t P = static_cast<size_t>(me_.num_params());
+  // This rank's candidates, verified by the reference here (they are few: 0.2-0.3% of the
+  // episodes once the archive has settled).
+  std::vector<Evaluation> verified(pending_mine_.size());
+  for (size_t k = 0; k < pending_mine_.size(); ++k) verified[k] = pending_mine_[k].eval;
+  if (verifier_ && !pending_mine_.empty()) {
+    std::vector<float> genomes(pending_mine_.size() * P);
+    for (size_t k = 0; k < pending_mine_.size(); ++k) {
+      std::copy(pending_mine_[k].genome.begin(), pending_mine_[k].genome.end(),
+                genomes.begin() + static_cast<std::ptrdiff_t>(k * P));
+    }
+    verifier_->evaluate(genomes, verified);
+  }
+  ByteWriter w;
+  w.put(static_cast<int32_t>(verified.size()));
+  for (size_t k = 0; k < verified.size(); ++k) {
+    w.put(pending_mine_[k].index);
+    w.put(verified[k]);
+  }
+  pending_mine_.clear();
+  c_.side_s += seconds_since(t0);
+  auto all = ranks.gather(std::move(w.bytes()));
+  const auto t1 = Clock::now();
+  int changed = 0;
+  std::vector<char> delta;
+  if (ranks.is_root()) {
+    // The shares are contiguous and in rank order, each rank's candidates in index order: the
+    // concatenation is pending_all_ in its (index) order.
+    std::vector<Evaluation> evals;
+    std::vector<float> genomes;
+    evals.reserve(pending_all_.size());
+    genomes.reserve(pending_all_.size() * P);
+    size_t next = 0;
+    for (size_t r = 0; r < all.size(); ++r) {
+      ByteReader rd(all[r], "verified results from rank " + std::to_string(r));
+      const auto n = rd.get<int32_t>();
+      for (int k = 0; k < n; ++k) {
+        const auto index = rd.get<int32_t>();
+        const auto e = rd.get<Evaluation>();
+        if (next >= pending_all_.size() || pending_all_[next].index != index) {
+          throw std::runtime_error("evolver: rank " + std::to_string(r) +
+                                   " verified a genome that is not a candidate");
+        }
+        evals.push_back(e);
+        genomes.insert(genomes.end(), pending_all_[next].genome.begin(),
+                       pending_all_[next].genome.end());
+        ++next;
+      }
+    }
+    if (next != pending_all_.size()) {
+      throw std::runtime_error("evolver: " + std::to_string(pending_all_.size() - next) +
+                               " candidates were not verified");
+    }
+    if (verifier_) c_.verified += static_cast<int64_t>(evals.size());
+    std::vector<int> cells;
+    changed = me_.insert(genomes, evals, &cells);
+    pending_all_.clear();
+    if (ranks.size() > 1) delta = encode_cells(me_, cells);
+  }
+  c_.side_s += seconds_since(t1);
+  if (ranks.size() > 1) {
+    ranks.broadcast(delta);
+    if (!ranks.is_root()) {
+      ByteReader rd(delta, "archive change from rank 0");
+      get_cells(rd, me_);
+    }
+  }
+  return changed;
+}
+
 RunCounters EvolverRun::run(const AfterBatch& after_batch, const std::function<bool()>& stop) {
-  using clock = std::chrono::steady_clock;
-  const auto t0 = clock::now();
+  LocalRanks local;
+  Ranks& ranks = ranks_ ? *ranks_ : local;
+  const bool root = ranks.is_root();
+  const int N = ranks.size();
+  const auto t0 = Clock::now();
   const double wall0 = c_.wall_s;
   auto last_checkpoint = t0;
   const int B = me_.settings().batch;
-  std::vector<float> genomes;
-  std::vector<Evaluation> evals(B);
-  std::vector<size_t> verify_index;
-  std::vector<float> verify_genomes;
-  std::vector<Evaluation> verify_evals;
   const size_t P = static_cast<size_t>(eval_.num_params());
+  int first = 0, count = 0;
+  share(B, ranks.rank(), N, first, count);
+  c_.rank_evaluations.assign(static_cast<size_t>(N), 0);
+
+  // The root's state (archive, generation, candidates not yet inserted) to every rank.
+  if (N > 1) {
+    ByteWriter w;
+    if (root) {
+      w.put(c_.generation);
+      std::vector<int> filled;
+      for (int c = 0; c < me_.settings().num_cells; ++c) {
+        if (me_.cells()[static_cast<size_t>(c)].filled) filled.push_back(c);
+      }
+      w.put_bytes(encode_cells(me_, filled));
+      put_candidates(w, pending_all_);
+    }
+    ranks.broadcast(w.bytes());
+    if (!root) {
+      ByteReader rd(w.bytes(), "start state from rank 0");
+      c_.generation = rd.get<int64_t>();
+      me_.mutable_cells().assign(static_cast<size_t>(me_.settings().num_cells), Elite{});
+      get_cells(rd, me_);
+      pending_all_ = get_candidates(rd, me_.num_params(), B);
+    }
+  }
+  for (const auto& c : pending_all_) {
+    if (c.index >= first && c.index < first + count) pending_mine_.push_back(c);
+  }
+  if (!root) pending_all_.clear();
+
   auto spent = [&] {
     if (opt_.budget_evals > 0 && c_.evaluations >= opt_.budget_evals) return true;
     if (opt_.budget_s > 0 && c_.wall_s >= opt_.budget_s) return true;
     return opt_.budget_evals <= 0 && opt_.budget_s <= 0;  // no budget: nothing to do
   };
-  while (!spent() && !(stop && stop())) {
-    me_.make_batch(opt_.seed, c_.generation, genomes, batch_pool_.get());
-    eval_.evaluate(genomes, evals);
-    if (verifier_) {
-      verify_index.clear();
-      for (size_t i = 0; i < evals.size(); ++i) {
-        if (me_.improves(evals[i])) verify_index.push_back(i);
+  // The root decides whether another batch runs; every rank follows.
+  auto agree_go = [&] {
+    std::vector<char> flag(1, 0);
+    if (root) flag[0] = !spent() && !(stop && stop()) ? 1 : 0;
+    if (N > 1) ranks.broadcast(flag);
+    return flag.at(0) != 0;
+  };
+
+  BackgroundThread evaluation;
+  std::vector<float> genomes, next_genomes;
+  std::vector<Evaluation> evals(static_cast<size_t>(count));
+  int64_t g = c_.generation;
+  bool go = agree_go();
+  if (go) me_.make_genomes(opt_.seed, g, first, count, genomes);
+  while (go) {
+    // Batch g on the evaluator's threads ...
+    double eval_s = 0;
+    evaluation.start([&] {
+      const auto te = Clock::now();
+      eval_.evaluate(genomes, evals);
+      eval_s = seconds_since(te);
+    });
+    // ... while generation g-1 is verified and inserted and batch g+1 made from the archive
+    // without generation g (the one-generation lag of the rule in evolver_run.h).
+    int changed = 0;
+    try {
+      changed = insert_pending(ranks);
+      const auto tm = Clock::now();
+      me_.make_genomes(opt_.seed, g + 1, first, count, next_genomes);
+      c_.side_s += seconds_since(tm);
+    } catch (...) {
+      evaluation.wait();
+      throw;
+    }
+    const auto tw = Clock::now();
+    evaluation.wait();
+    c_.eval_wait_s += seconds_since(tw);
+    c_.eval_s += eval_s;
+
+    // Candidates of batch g: those that would improve the archive they will be inserted into
+    // (generations 0 .. g-1, which this rank's replica now is).
+    ByteWriter w;
+    int64_t steps = 0, invalid = 0;
+    std::vector<Candidate> mine;
+    for (int k = 0; k < count; ++k) {
+      const Evaluation& e = evals[static_cast<size_t>(k)];
+      steps += e.steps;
+      invalid += e.valid ? 0 : 1;
+      if (!me_.improves(e)) continue;
+      Candidate c;
+      c.index = first + k;
+      c.eval = e;
+      c.genome.assign(genomes.begin() + static_cast<std::ptrdiff_t>(k * P),
+                      genomes.begin() + static_cast<std::ptrdiff_t>((k + 1) * P));
+      mine.push_back(std::move(c));
+    }
+    w.put(static_cast<int32_t>(count));
+    w.put(steps);
+    w.put(invalid);
+    put_candidates(w, mine);
+    pending_mine_ = std::move(mine);
+    auto all = ranks.gather(std::move(w.bytes()));
+    if (root) {
+      pending_all_.clear();
+      int64_t total = 0;
+      for (size_t r = 0; r < all.size(); ++r) {
+        ByteReader rd(all[r], "results from rank " + std::to_string(r));
+        const auto n = rd.get<int32_t>();
+        c_.rank_evaluations[r] += n;
+        total += n;
+        c_.steps += rd.get<int64_t>();
+        c_.invalid += rd.get<int64_t>();
+        auto cs = get_candidates(rd, me_.num_params(), B);
+        for (auto& c : cs) pending_all_.push_back(std::move(c));
       }
-      if (!verify_index.empty()) {
-        verify_genomes.resize(verify_index.size() * P);
-        verify_evals.resize(verify_index.size());
-        for (size_t k = 0; k < verify_index.size(); ++k) {
-          std::copy_n(genomes.begin() + static_cast<std::ptrdiff_t>(verify_index[k] * P), P,
-                      verify_genomes.begin() + static_cast<std::ptrdiff_t>(k * P));
-        }
-        verifier_->evaluate(verify_genomes, verify_evals);
-        for (size_t k = 0; k < verify_index.size(); ++k) evals[verify_index[k]] = verify_evals[k];
-        c_.verified += static_cast<int64_t>(verify_index.size());
+      if (total != B)
+        throw std::runtime_error("evolver: the ranks evaluated " + std::to_string(total) + " of " +
+                                 std::to_string(B) + " genomes");
+      ++c_.generation;
+      ++c_.session_batches;
+      c_.evaluations += B;
+      const auto now = Clock::now();
+      c_.wall_s = wall0 + std::chrono::duration<double>(now - t0).count();
+      c_.session_s = seconds_since(t0);
+      if (c_.full_coverage_s < 0 && me_.coverage() == me_.settings().num_cells) {
+        c_.full_coverage_s = c_.wall_s;
+        c_.full_coverage_evaluations = c_.evaluations;
+      }
+      if (after_batch) after_batch(c_, changed);
+      if (!opt_.checkpoint.empty() &&
+          std::chrono::duration<double>(now - last_checkpoint).count() >=
+              opt_.checkpoint_interval_s) {
+        save_checkpoint();
+        last_checkpoint = now;
       }
     }
-    const int changed = me_.insert(genomes, evals);
-    ++c_.generation;
-    c_.evaluations += B;
-    for (const auto& e : evals) {
-      c_.steps += e.steps;
-      c_.invalid += e.valid ? 0 : 1;
-    }
-    const auto now = clock::now();
-    c_.wall_s = wall0 + std::chrono::duration<double>(now - t0).count();
-    if (c_.full_coverage_s < 0 && me_.coverage() == me_.settings().num_cells) {
-      c_.full_coverage_s = c_.wall_s;
-      c_.full_coverage_evaluations = c_.evaluations;
-    }
-    if (after_batch) after_batch(c_, changed);
-    if (!opt_.checkpoint.empty() && std::chrono::duration<double>(now - last_checkpoint).count() >=
-                                        opt_.checkpoint_interval_s) {
-      save_checkpoint();
-      last_checkpoint = now;
-    }
+    std::swap(genomes, next_genomes);
+    ++g;
+    go = agree_go();
   }
-  save_checkpoint();
+  // The pipeline's state: a resume continues exactly as this run would have.
+  if (root) save_checkpoint();
+  insert_pending(ranks);
+  c_.wall_s = wall0 + seconds_since(t0);
+  c_.session_s = seconds_since(t0);
   return c_;
 }
 

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <string>
 
 #include "core/archive/archive_file.h"
 #include "evolver/rng.h"
@@ -23,36 +24,47 @@ MapElites::MapElites(const MapElitesSettings& settings, int num_params)
 
 void MapElites::make_batch(uint64_t seed, int64_t generation, std::vector<float>& genomes,
                            WorkerPool* pool) const {
+  make_genomes(seed, generation, 0, s_.batch, genomes, pool);
+}
+
+void MapElites::make_genomes(uint64_t seed, int64_t generation, int first, int count,
+                             std::vector<float>& genomes, WorkerPool* pool) const {
+  if (first < 0 || count < 0 || first + count > s_.batch) {
+    throw std::invalid_argument("MAP-Elites: genomes " + std::to_string(first) + " + " +
+                                std::to_string(count) + " outside the batch of " +
+                                std::to_string(s_.batch));
+  }
   const size_t P = num_params_;
-  genomes.resize(static_cast<size_t>(s_.batch) * P);
+  genomes.resize(static_cast<size_t>(count) * P);
   std::vector<int> filled;
   for (int c = 0; c < s_.num_cells; ++c) {
     if (cells_[c].filled) filled.push_back(c);
   }
   const bool random =
       static_cast<double>(filled.size()) < s_.random_fraction * s_.num_cells || filled.empty();
-  const auto make = [&](int i) {
+  const auto make = [&](int k) {
+    const int i = first + k;
     Rng rng = Rng::stream(seed, static_cast<uint64_t>(generation), static_cast<uint64_t>(i));
-    float* g = genomes.data() + i * P;
+    float* g = genomes.data() + static_cast<size_t>(k) * P;
     if (random) {
-      for (size_t k = 0; k < P; ++k) g[k] = static_cast<float>(rng.uniform(s_.init_lo, s_.init_hi));
+      for (size_t j = 0; j < P; ++j) g[j] = static_cast<float>(rng.uniform(s_.init_lo, s_.init_hi));
       return;
     }
     const auto& x = cells_[filled[rng.below(filled.size())]].params;
     const auto& y = cells_[filled[rng.below(filled.size())]].params;
     const double line = s_.sigma_line * rng.normal();
-    for (size_t k = 0; k < P; ++k) {
-      const double v = x[k] + s_.sigma_iso * rng.normal() + line * (y[k] - x[k]);
-      g[k] = std::clamp(static_cast<float>(v), s_.lo, s_.hi);
+    for (size_t j = 0; j < P; ++j) {
+      const double v = x[j] + s_.sigma_iso * rng.normal() + line * (y[j] - x[j]);
+      g[j] = std::clamp(static_cast<float>(v), s_.lo, s_.hi);
     }
   };
   if (!pool || pool->workers() == 0) {
-    for (int i = 0; i < s_.batch; ++i) make(i);
+    for (int k = 0; k < count; ++k) make(k);
     return;
   }
   const int parts = pool->workers() + 1;
   pool->run([&](int part) {
-    for (int i = part; i < s_.batch; i += parts) make(i);
+    for (int k = part; k < count; k += parts) make(k);
   });
 }
 
@@ -63,9 +75,12 @@ bool MapElites::improves(const Evaluation& e) const {
   return !c.filled || e.fitness > c.fitness;
 }
 
-int MapElites::insert(std::span<const float> genomes, std::span<const Evaluation> evals) {
+int MapElites::insert(std::span<const float> genomes, std::span<const Evaluation> evals,
+                      std::vector<int>* changed_cells) {
   const size_t P = num_params_;
   int changed = 0;
+  std::vector<char> touched;
+  if (changed_cells) touched.assign(static_cast<size_t>(s_.num_cells), 0);
   for (size_t i = 0; i < evals.size(); ++i) {
     const Evaluation& e = evals[i];
     if (!improves(e)) continue;
@@ -78,6 +93,13 @@ int MapElites::insert(std::span<const float> genomes, std::span<const Evaluation
     c.final_yaw = e.final_yaw;
     c.params.assign(genomes.begin() + i * P, genomes.begin() + (i + 1) * P);
     ++changed;
+    if (changed_cells) touched[static_cast<size_t>(e.cell)] = 1;
+  }
+  if (changed_cells) {
+    changed_cells->clear();
+    for (int c = 0; c < s_.num_cells; ++c) {
+      if (touched[static_cast<size_t>(c)]) changed_cells->push_back(c);
+    }
   }
   return changed;
 }

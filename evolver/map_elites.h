@@ -2,11 +2,13 @@
 // MAP-Elites over flat parameter vectors with a 1-D grid of heading cells.
 //
 // Per generation g a batch of `batch` genomes is made, genome i from its own random stream
-// Rng::stream(seed, g, i): while fewer than random_fraction * num_cells cells are filled, each
-// is uniform in [init_lo, init_hi]; afterwards Iso+LineDD of two parents x, y drawn uniformly
-// among filled cells: x + sigma_iso N(0, I) + sigma_line N(0, 1) (y - x), clamped to [lo, hi].
-// The batch is inserted in index order; a genome replaces a cell's elite only when strictly
-// better, so of two offspring landing in one cell the better one wins (the first on a tie).
+// Rng::stream(seed, g, i) and the archive it is made from (the evolver makes batch g from the
+// archive before generation g-1 is inserted: evolver/evolver_run.h): while fewer than
+// random_fraction * num_cells cells are filled, each is uniform in [init_lo, init_hi]; afterwards
+// Iso+LineDD of two parents x, y drawn uniformly among filled cells: x + sigma_iso N(0, I) +
+// sigma_line N(0, 1) (y - x), clamped to [lo, hi]. The batch is inserted in index order; a genome
+// replaces a cell's elite only when strictly better, so of two offspring landing in one cell the
+// better one wins (the first on a tie).
 #include <evoloco/archive_t.hpp>
 
 #include <cstdint>
@@ -55,11 +57,17 @@ class MapElites {
   // random stream, so the batch does not depend on it.
   void make_batch(uint64_t seed, int64_t generation, std::vector<float>& genomes,
                   WorkerPool* pool = nullptr) const;
+  /// Genomes first .. first + count - 1 of generation g's batch (count x num_params values):
+  /// the same numbers as those rows of make_batch, so ranks can each make their share.
+  void make_genomes(uint64_t seed, int64_t generation, int first, int count,
+                    std::vector<float>& genomes, WorkerPool* pool = nullptr) const;
   // True when insert() would put this evaluation into the archive as it is now: valid, finite,
   // in range, and its cell empty or strictly worse.
   bool improves(const Evaluation& e) const;
   // Inserts in index order; returns how many cells changed. Invalid evaluations are skipped.
-  int insert(std::span<const float> genomes, std::span<const Evaluation> evals);
+  // changed_cells (may be null): the cells that changed, each once, in ascending order.
+  int insert(std::span<const float> genomes, std::span<const Evaluation> evals,
+             std::vector<int>* changed_cells = nullptr);
 
   int coverage() const;
   double qd_score() const;

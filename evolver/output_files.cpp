@@ -1,6 +1,9 @@
 #include "evolver/output_files.h"
 
+#include <algorithm>
 #include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
 #include <stdexcept>
 
 namespace evoloco {
@@ -47,33 +50,50 @@ void ProgressCsv::add(const ProgressRow& r) {
 }
 
 void write_summary_json(const std::filesystem::path& path, const Summary& s) {
-  std::FILE* f = open_or_throw(path, "w");
   const auto& c = s.counters;
-  std::fprintf(f, "{\n");
-  std::fprintf(f, "  \"gait\": \"%s\",\n", s.gait.c_str());
-  std::fprintf(f, "  \"seed\": %llu,\n", static_cast<unsigned long long>(s.seed));
-  std::fprintf(f, "  \"threads\": %d,\n", s.threads);
-  std::fprintf(f, "  \"evaluations\": %lld,\n", static_cast<long long>(c.evaluations));
-  std::fprintf(f, "  \"invalid\": %lld,\n", static_cast<long long>(c.invalid));
-  std::fprintf(f, "  \"steps\": %lld,\n", static_cast<long long>(c.steps));
-  std::fprintf(f, "  \"wall_s\": %.3f,\n", c.wall_s);
-  std::fprintf(f, "  \"steps_per_s\": %.1f,\n", c.wall_s > 0 ? c.steps / c.wall_s : 0.0);
-  std::fprintf(f, "  \"episodes_per_s\": %.1f,\n", c.wall_s > 0 ? c.evaluations / c.wall_s : 0.0);
-  std::fprintf(f, "  \"coverage\": %d,\n", s.coverage);
-  std::fprintf(f, "  \"num_cells\": %d,\n", s.num_cells);
-  std::fprintf(f, "  \"qd_score\": %.6f,\n", s.qd_score);
-  std::fprintf(f, "  \"best_fitness\": %.6f,\n", s.best_fitness);
-  std::fprintf(f, "  \"best_distance\": %.6f,\n", s.best_distance);
-  std::fprintf(f, "  \"median_distance\": %.6f,\n", s.median_distance);
-  std::fprintf(f, "  \"cells_over_1m\": %d,\n", s.cells_over_1m);
-  std::fprintf(f, "  \"full_coverage_s\": %.3f,\n", c.full_coverage_s);
-  std::fprintf(f, "  \"full_coverage_evaluations\": %lld,\n",
-               static_cast<long long>(c.full_coverage_evaluations));
-  std::fprintf(f, "  \"generations\": %lld,\n", static_cast<long long>(c.generation));
-  std::fprintf(f, "  \"resumed\": %s,\n", s.resumed ? "true" : "false");
-  std::fprintf(f, "  \"archive_id\": \"%s\"\n", s.archive_id.c_str());
-  std::fprintf(f, "}\n");
-  std::fclose(f);
+  nlohmann::ordered_json j;
+  j["gait"] = s.gait;
+  j["seed"] = s.seed;
+  j["ranks"] = s.ranks;
+  j["threads"] = s.threads;
+  j["evaluations"] = c.evaluations;
+  j["rank_evaluations"] = c.rank_evaluations;
+  j["invalid"] = c.invalid;
+  j["steps"] = c.steps;
+  j["wall_s"] = c.wall_s;
+  j["steps_per_s"] = c.wall_s > 0 ? c.steps / c.wall_s : 0.0;
+  j["episodes_per_s"] = c.wall_s > 0 ? c.evaluations / c.wall_s : 0.0;
+  j["coverage"] = s.coverage;
+  j["num_cells"] = s.num_cells;
+  j["qd_score"] = s.qd_score;
+  j["best_fitness"] = s.best_fitness;
+  j["best_distance"] = s.best_distance;
+  j["median_distance"] = s.median_distance;
+  j["cells_over_1m"] = s.cells_over_1m;
+  j["full_coverage_s"] = c.full_coverage_s;
+  j["full_coverage_evaluations"] = c.full_coverage_evaluations;
+  j["generations"] = c.generation;
+  j["verified"] = c.verified;
+  j["resumed"] = s.resumed;
+  // This session (since the start or the resume), measured on the root.
+  const double batches = static_cast<double>(std::max<int64_t>(1, c.session_batches));
+  j["session"] = {{"wall_s", c.session_s},
+                  {"batches", c.session_batches},
+                  {"eval_s", c.eval_s},
+                  {"side_s", c.side_s},
+                  {"eval_wait_s", c.eval_wait_s},
+                  {"comm_wait_s", s.comm.wait_s},
+                  {"bytes_sent", s.comm.bytes_sent},
+                  {"bytes_received", s.comm.bytes_received},
+                  {"messages", s.comm.messages},
+                  {"bytes_per_batch", (s.comm.bytes_sent + s.comm.bytes_received) / batches},
+                  {"comm_wait_s_per_batch", s.comm.wait_s / batches},
+                  {"eval_s_per_batch", c.eval_s / batches}};
+  j["archive_id"] = s.archive_id;
+  std::ofstream out(path);
+  if (!out) throw std::runtime_error("evolver: cannot write '" + path.string() + "'");
+  out << j.dump(2) << "\n";
+  if (!out) throw std::runtime_error("evolver: writing '" + path.string() + "' failed");
 }
 
 }  // namespace evoloco

@@ -36,7 +36,9 @@ class ProgressCsv {
 struct Summary {
   std::string gait;
   uint64_t seed = 0;
-  int threads = 1;
+  int threads = 1;  // per rank
+  int ranks = 1;
+  CommStats comm;  // the root's
   RunCounters counters;
   int coverage = 0, num_cells = 0;
   double qd_score = 0, best_fitness = 0, best_distance = 0, median_distance = 0;
