@@ -82,6 +82,23 @@ void get_cells(ByteReader& r, MapElites& me) {
   }
 }
 
+// Of the candidates that land (by the evaluator's result) in one cell, only the best (the first
+// on a tie) is verified and inserted: the others would lose to it by that result anyway. Keeps
+// index order.
+void select_best_per_cell(std::vector<Candidate>& cs) {
+  std::vector<const Candidate*> best;
+  for (const auto& c : cs) {
+    const auto cell = static_cast<size_t>(c.eval.cell);
+    if (best.size() <= cell) best.resize(cell + 1, nullptr);
+    if (!best[cell] || c.eval.fitness > best[cell]->eval.fitness) best[cell] = &c;
+  }
+  std::vector<Candidate> kept;
+  for (const auto& c : cs) {
+    if (best[static_cast<size_t>(c.eval.cell)] == &c) kept.push_back(c);
+  }
+  cs = std::move(kept);
+}
+
 std::vector<char> encode_cells(const MapElites& me, const std::vector<int>& cells) {
   ByteWriter w;
   w.put(static_cast<int32_t>(cells.size()));
@@ -332,12 +349,25 @@ RunCounters EvolverRun::run(const AfterBatch& after_batch, const std::function<b
     if (opt_.budget_s > 0 && c_.wall_s >= opt_.budget_s) return true;
     return opt_.budget_evals <= 0 && opt_.budget_s <= 0;  // no budget: nothing to do
   };
-  // The root decides whether another batch runs; every rank follows.
+  // The root decides whether another batch runs and which candidates of the last batch are
+  // verified (their indices); every rank follows.
   auto agree_go = [&] {
-    std::vector<char> flag(1, 0);
-    if (root) flag[0] = !spent() && !(stop && stop()) ? 1 : 0;
-    if (N > 1) ranks.broadcast(flag);
-    return flag.at(0) != 0;
+    ByteWriter w;
+    if (root) {
+      w.put(static_cast<char>(!spent() && !(stop && stop()) ? 1 : 0));
+      w.put(static_cast<int32_t>(pending_all_.size()));
+      for (const auto& c : pending_all_) w.put(c.index);
+    }
+    if (N > 1) ranks.broadcast(w.bytes());
+    ByteReader rd(w.bytes(), "go message from rank 0");
+    const bool go = rd.get<char>() != 0;
+    const auto n = rd.get<int32_t>();
+    std::vector<int32_t> selected(static_cast<size_t>(std::max(0, n)));
+    for (auto& i : selected) i = rd.get<int32_t>();
+    std::erase_if(pending_mine_, [&](const Candidate& c) {
+      return !std::binary_search(selected.begin(), selected.end(), c.index);
+    });
+    return go;
   };
 
   BackgroundThread evaluation;
@@ -407,6 +437,7 @@ RunCounters EvolverRun::run(const AfterBatch& after_batch, const std::function<b
         auto cs = get_candidates(rd, me_.num_params(), B);
         for (auto& c : cs) pending_all_.push_back(std::move(c));
       }
+      select_best_per_cell(pending_all_);
       if (total != B)
         throw std::runtime_error("evolver: the ranks evaluated " + std::to_string(total) + " of " +
                                  std::to_string(B) + " genomes");

@@ -52,9 +52,9 @@ void MapElites::make_genomes(uint64_t seed, int64_t generation, int first, int c
     }
     const auto& x = cells_[filled[rng.below(filled.size())]].params;
     const auto& y = cells_[filled[rng.below(filled.size())]].params;
-    const double line = s_.sigma_line * rng.normal();
+    const double line = s_.sigma_line * rng.normal_zig();
     for (size_t j = 0; j < P; ++j) {
-      const double v = x[j] + s_.sigma_iso * rng.normal() + line * (y[j] - x[j]);
+      const double v = x[j] + s_.sigma_iso * rng.normal_zig() + line * (y[j] - x[j]);
       g[j] = std::clamp(static_cast<float>(v), s_.lo, s_.hi);
     }
   };

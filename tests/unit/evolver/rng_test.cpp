@@ -39,5 +39,31 @@ TEST(Rng, NormalsHaveMeanZeroVarianceOneAndUncorrelatedPairs) {
   EXPECT_NEAR(pair / kPairs, 0.0, 0.015);
 }
 
+// The ziggurat normals (the mutation's): moments, and the tail beyond the ziggurat's R = 3.44
+// (its own code path) at the normal's rate.
+TEST(Rng, ZigguratNormalsAreStandardNormal) {
+  Rng r = Rng::stream(11, 0, 0);
+  constexpr int kN = 400000;
+  double sum = 0, sum2 = 0, sum4 = 0;
+  int beyond_1 = 0, beyond_r = 0;
+  for (int k = 0; k < kN; ++k) {
+    const double x = r.normal_zig();
+    sum += x;
+    sum2 += x * x;
+    sum4 += x * x * x * x;
+    beyond_1 += std::fabs(x) > 1 ? 1 : 0;
+    beyond_r += std::fabs(x) > ZigguratTables::kR ? 1 : 0;
+  }
+  EXPECT_NEAR(sum / kN, 0.0, 0.01);
+  EXPECT_NEAR(sum2 / kN, 1.0, 0.015);
+  EXPECT_NEAR(sum4 / kN, 3.0, 0.06);
+  EXPECT_NEAR(beyond_1 / double(kN), 0.3173, 0.005);  // P(|X| > 1)
+  // P(|X| > 3.4426) = 5.76e-4: 230 expected, sd 15.
+  EXPECT_GT(beyond_r, 160);
+  EXPECT_LT(beyond_r, 300);
+  Rng a = Rng::stream(1, 2, 3), b = Rng::stream(1, 2, 3);
+  for (int k = 0; k < 1000; ++k) EXPECT_EQ(a.normal_zig(), b.normal_zig());
+}
+
 }  // namespace
 }  // namespace evoloco
