@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 
 #include "core/archive/archive_file.h"
 #include "core/srbd/srbd_config.h"
@@ -117,6 +118,58 @@ TEST(EvolverRun, ResumeEqualsUninterrupted) {
   EXPECT_EQ(second.evaluations, 1024);
   EXPECT_EQ(second.generation, 16);
   EXPECT_EQ(resumed.archive_id, whole.archive_id);
+  EXPECT_EQ(encode_archive(resumed), encode_archive(whole));
+}
+
+// Checkpoints of the evolver before the pipeline (format 1) hold no pending candidates: refused
+// by name instead of resumed into another archive.
+TEST(EvolverRun, RefusesAFormat1CheckpointByName) {
+  const SrbdWorld world(short_setup());
+  testing::ScratchDir dir("evolver_resume_v1");
+  const auto ckpt = dir.path() / "checkpoint.bin";
+  {
+    std::ofstream out(ckpt);
+    out << "EVOLOCO-CHECKPOINT 1\nseed 42\n";
+  }
+  MapElites me(small_settings(), world.runner().shape().num_params());
+  ScalarEvaluator ev(world, 36, 1);
+  RunOptions o;
+  o.seed = 42;
+  o.budget_evals = 128;
+  o.checkpoint = ckpt;
+  o.resume = true;
+  o.config_text = "test";
+  try {
+    EvolverRun run(me, ev, o);
+    FAIL() << "a format-1 checkpoint was accepted";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("format 1"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(ckpt.string()), std::string::npos) << e.what();
+  }
+}
+
+// A checkpoint written mid-run (every batch) resumes to the uninterrupted archive too: the
+// pending candidates of the last batch are part of it.
+TEST(EvolverRun, ResumeFromAMidRunCheckpointEqualsUninterrupted) {
+  const SrbdWorld world(short_setup());
+  testing::ScratchDir dir("evolver_resume_mid");
+  const auto ckpt = dir.path() / "checkpoint.bin";
+  const archive_t whole = run_to_end(world, 2, 1024, {}, false, nullptr, "batched");
+  {
+    MapElites me(small_settings(), world.runner().shape().num_params());
+    const auto ev = make_evaluator("batched", world, me.settings().num_cells, 2);
+    RunOptions o;
+    o.seed = 42;
+    o.budget_evals = 1024;
+    o.checkpoint = ckpt;
+    o.checkpoint_interval_s = 0;  // after every batch
+    o.config_text = "test";
+    EvolverRun run(me, *ev, o);
+    // Stop after 6 of 16 batches: the last checkpoint is the one after batch 6.
+    int batches = 0;
+    run.run([&](const RunCounters&, int) { ++batches; }, [&] { return batches >= 6; });
+  }
+  const archive_t resumed = run_to_end(world, 1, 1024, ckpt, true, nullptr, "batched");
   EXPECT_EQ(encode_archive(resumed), encode_archive(whole));
 }
 
