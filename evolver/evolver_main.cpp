@@ -162,6 +162,12 @@ int main(int argc, char** argv) {
       if (mpi) MpiSession::abort(3);
 #endif
     };
+    // Ctrl-C / SIGTERM / SIGUSR1: the root stops after the batch and writes every output; the
+    // other ranks follow the root. Under mpirun send SIGUSR1 (`kill -USR1 <mpirun pid>`):
+    // mpirun forwards it to every rank, while on SIGINT or SIGTERM it ends the ranks itself.
+    std::signal(SIGINT, on_signal);
+    std::signal(SIGTERM, on_signal);
+    std::signal(SIGUSR1, on_signal);
     if (!root) {
       try {
         run.run();
@@ -185,8 +191,6 @@ int main(int argc, char** argv) {
     if (!cfg.get<bool>("no-lcm")) publisher = std::make_unique<ProgressPublisher>(bus_options(cfg));
     ProgressCsv progress_csv(out / "progress.csv", run.resumed());
     const bool quiet = cfg.get<bool>("quiet");
-    std::signal(SIGINT, on_signal);
-    std::signal(SIGTERM, on_signal);
 
     std::printf(
         "evoloco-evolver: gait %s, %d feet, policy %d-%d-%d (%d parameters), %d cells, "
