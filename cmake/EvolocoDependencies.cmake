@@ -11,6 +11,7 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Boost 1.74 REQUIRED COMPONENTS program_options)
 # urdfdom installs no version file: no version here.
 find_package(urdfdom REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)  # every JSON file (robustness.json, ...)
 
 # KDL gives only a plain library name: wrap it in an interface target.
 find_package(orocos_kdl REQUIRED)

@@ -99,9 +99,12 @@ void Controller::set_archive(const archive_t& archive) {
     throw std::runtime_error("a new archive cannot replace the one in use while walking");
   }
   reference_.reset();
+  nominal_.reset();
   world_ = std::make_unique<SrbdWorld>(setup);
   archive_ = std::make_unique<archive_t>(archive);
   reference_ =
+      std::make_unique<SrbdReference>(world_->runner(), srbd_.com_body, params_.swing_clearance_m);
+  nominal_ =
       std::make_unique<SrbdReference>(world_->runner(), srbd_.com_body, params_.swing_clearance_m);
   status_.archive_id = archive.archive_id;
 }
@@ -319,6 +322,10 @@ void Controller::start_walk(const robot_state_t& s, int cell) {
   reference_->start(
       c.params, measured.pos_world.x(), measured.pos_world.y(), yaw_of(measured.rot_world),
       params_.closed_loop ? params_.closed_loop_gain : 0.0, params_.closed_loop_channels);
+  if (params_.closed_loop) {
+    nominal_->start(c.params, measured.pos_world.x(), measured.pos_world.y(),
+                    yaw_of(measured.rot_world), 0.0);
+  }
   ik_base_.pos_world = reference_->sample().base_pos_world;
   ik_base_.rot_world = reference_->sample().base_rot_world;
   q_d_ = q_stand_;
@@ -351,6 +358,12 @@ void Controller::walk_tick(const robot_state_t& s) {
       Eigen::Vector3d(s.base_linvel_world[0], s.base_linvel_world[1], s.base_linvel_world[2]);
   measured.angvel_body =
       Eigen::Vector3d(s.base_angvel_body[0], s.base_angvel_body[1], s.base_angvel_body[2]);
+  if (params_.closed_loop && params_.closed_loop_channels.feet) {
+    std::array<Eigen::Vector3d, kMaxWbikLegs> centres;
+    wbik_.foot_positions_world(b, q_meas_, centres);
+    for (int i = 0; i < legs_; ++i)
+      measured.foot_pos_world[i] = centres[i] - Eigen::Vector3d(0, 0, robot_.legs()[i].foot_radius);
+  }
   const SrbdSetup& setup = world_->setup();
   if (params_.stop_at_episode_end &&
       reference_->time_s() + 0.5 * params_.dt_s >= setup.rules.steps * setup.model.dt_s) {
@@ -358,7 +371,9 @@ void Controller::walk_tick(const robot_state_t& s) {
     stop_tick();
     return;
   }
-  const ReferenceSample& ref = reference_->advance(params_.dt_s, &measured);
+  const ReferenceSample& ref =
+      reference_->advance(params_.dt_s, params_.closed_loop ? &measured : nullptr);
+  if (params_.closed_loop) nominal_->advance(params_.dt_s, nullptr);
   if (!reference_->valid()) {
     status_.fault_text = "the SRBD reference diverged: stopping";
     enter(controller_status_t::MODE_STOP);

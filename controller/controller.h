@@ -81,6 +81,12 @@ class Controller {
   // Status fields this class owns (mode, cell, archive id, WBIK, faults); timing is the loop's.
   controller_status_t& status() { return status_; }
   const SrbdReference* reference() const { return reference_.get(); }
+  /// The open-loop plan of the walk (the policy's own SRBD episode from the walk's anchor):
+  /// in closed loop a shadow reference that is never re-synchronised, else reference().
+  /// What a walk is measured against: the cell's promise, not the re-synchronised reference.
+  const SrbdReference* nominal_reference() const {
+    return params_.closed_loop ? nominal_.get() : reference_.get();
+  }
   // Nearest filled cell to a heading, -1 without an archive or cells.
   int cell_for_heading(double heading_rad) const;
 
@@ -110,6 +116,7 @@ class Controller {
   std::unique_ptr<archive_t> archive_;
   std::unique_ptr<SrbdWorld> world_;
   std::unique_ptr<SrbdReference> reference_;
+  std::unique_ptr<SrbdReference> nominal_;  // closed loop: the open-loop plan (shadow)
 
   joint_command_t command_;
   srbd_reference_t reference_msg_;

@@ -115,9 +115,17 @@ int ControllerNode::run(const volatile std::sig_atomic_t& stop) {
     const int64_t now0 = monotonic_ns();
     if (options_.duration_s > 0 && now0 - start_ns > options_.duration_s * 1e9) break;
     bool tick_now = false;
-    if (options_.mode == ControllerNodeOptions::Mode::kLockstep) {
-      // Wait for a state; the timeout keeps status and stale detection alive.
-      bus_.handle_timeout_ms(static_cast<int>(std::max<int64_t>(1, timeout_ns / 1'000'000)));
+    const bool triggered = options_.mode == ControllerNodeOptions::Mode::kStateTriggered;
+    if (options_.mode == ControllerNodeOptions::Mode::kLockstep || triggered) {
+      // Wait for a state; the timeout keeps status and stale detection alive. Triggered: wake
+      // by the watchdog deadline at the latest, so a silent robot is damped on time.
+      int64_t wait_ms = std::max<int64_t>(1, timeout_ns / 1'000'000);
+      if (triggered && have_state_) {
+        wait_ms = std::clamp<int64_t>((last_state_ns + timeout_ns - now0) / 1'000'000 + 1, 1,
+                                      wait_ms);
+      }
+      const int64_t status_wait_ms = std::max<int64_t>(1, status_ns / 1'000'000);
+      bus_.handle_timeout_ms(static_cast<int>(std::min(wait_ms, status_wait_ms)));
       while (bus_.handle_timeout_ms(0) > 0) {
       }
       tick_now = fresh_state_;
@@ -146,6 +154,15 @@ int ControllerNode::run(const volatile std::sig_atomic_t& stop) {
         controller_.tick(state_);
         publish_command();
       }
+      int64_t skipped = 0;
+      if (triggered && fresh_state_) {
+        // States that arrived but were never answered (coalesced while busy, or lost).
+        if (last_ticked_seq_ >= 0 && state_.seq > last_ticked_seq_ + 1) {
+          skipped = state_.seq - last_ticked_seq_ - 1;
+        }
+        last_ticked_seq_ = state_.seq;
+        overruns_ += skipped;
+      }
       fresh_state_ = false;
       const int64_t t1 = monotonic_ns();
       state_age_ms_ = (t1 - last_state_ns) * 1e-6;
@@ -155,8 +172,9 @@ int ControllerNode::run(const volatile std::sig_atomic_t& stop) {
           times_.first_tick_ns = t0;
         } else {  // the first recorded tick has no recorded predecessor
           times_.period.add_ns(t0 - last_tick_ns);
-          times_.lateness.add_ns(loop.last_lateness_ns());
+          times_.lateness.add_ns(triggered ? t0 - state_recv_ns_ : loop.last_lateness_ns());
         }
+        times_.overruns += skipped;
         times_.compute.add_ns(t1 - t0);
         times_.last_tick_ns = t0;
       }

@@ -5,6 +5,11 @@
 //     takes the newest state; no state for state_timeout -> stale fault and damping; missed
 //     periods are skipped and counted.
 //   lockstep: one command per state received, sent as soon as the state arrives.
+//   state-triggered: real time clocked by the robot's sensor loop, as hardware drivers with a
+//     sensor-clocked loop run: each arriving ROBOT_STATE starts a tick at once (no waiting for
+//     the controller's own clock); no state for state_timeout -> stale fault and damping; a
+//     state that arrived but was never answered (seq gap: the controller was busy) counts as an
+//     overrun; lateness is the time from the state's arrival to the tick.
 // Messages are encoded into preallocated buffers: the loop itself does not allocate.
 #include <evoloco/controller_status_t.hpp>
 #include <evoloco/policy_select_t.hpp>
@@ -20,7 +25,7 @@
 namespace evoloco {
 
 struct ControllerNodeOptions {
-  enum class Mode { kRealTime, kLockstep };
+  enum class Mode { kRealTime, kLockstep, kStateTriggered };
   Mode mode = Mode::kRealTime;
   double state_timeout_s = 0.05;  // no fresh state for this long: fault, damping
   double status_rate_hz = 10;     // CONTROLLER_STATUS
@@ -33,7 +38,8 @@ struct ControllerNodeOptions {
 struct TickTimes {
   TickHistogram period{100'000};    // us, start of one tick to the start of the next
   TickHistogram compute{100'000};   // us, tick start (newest state taken) to command published
-  TickHistogram lateness{100'000};  // us, wake-up after the absolute deadline (real-time mode)
+  // us, wake-up after the absolute deadline (real-time), after the state arrived (triggered)
+  TickHistogram lateness{100'000};
   int64_t overruns = 0;             // periods skipped while recording
   int64_t first_tick_ns = -1;       // CLOCK_MONOTONIC of the first recorded tick
   int64_t last_tick_ns = -1;
@@ -81,6 +87,7 @@ class ControllerNode {
   int64_t overruns_ = 0;
   double state_age_ms_ = 0;
   int64_t first_state_ns_ = -1;  // CLOCK_MONOTONIC of the first state
+  int64_t last_ticked_seq_ = -1;  // state-triggered: seq of the last state answered
   TickTimes times_;
 };
 

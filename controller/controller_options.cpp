@@ -39,17 +39,20 @@ void add_controller_options(po::options_description& o) {
       "closed loop: fraction (0, 1] of the way to the measured state per SRBD step")(
       "reference.closed_loop_channels",
       po::value<std::string>()->default_value("position velocity yaw yaw_rate"),
-      "closed loop: what is fed back, any of position velocity yaw yaw_rate")(
+      "closed loop: what is fed back, any of position velocity yaw yaw_rate height attitude "
+      "angular_velocity feet, or all (the whole base state and the stance feet)")(
       "faults.max_tilt", po::value<double>()->default_value(0.8), "rad, trunk tilt -> damping")(
       "faults.min_height", po::value<double>()->default_value(0.2), "m, trunk height -> damping");
 }
 
 namespace {
 ClosedLoopChannels closed_loop_channels(const Config& c, const std::string& key) {
-  ClosedLoopChannels ch{false, false, false, false};
+  ClosedLoopChannels ch{false, false, false, false, false, false, false, false};
   std::istringstream words(c.get<std::string>(key));
   std::string w;
+  int named = 0;
   while (words >> w) {
+    ++named;
     if (w == "position")
       ch.position = true;
     else if (w == "velocity")
@@ -58,10 +61,22 @@ ClosedLoopChannels closed_loop_channels(const Config& c, const std::string& key)
       ch.yaw = true;
     else if (w == "yaw_rate")
       ch.yaw_rate = true;
+    else if (w == "height")
+      ch.height = true;
+    else if (w == "attitude")
+      ch.attitude = true;
+    else if (w == "angular_velocity")
+      ch.angular_velocity = true;
+    else if (w == "feet")
+      ch.feet = true;
+    else if (w == "all")
+      ch = ClosedLoopChannels::all();
     else
-      c.fail(key, "unknown channel '" + w + "' (allowed: position velocity yaw yaw_rate)");
+      c.fail(key, "unknown channel '" + w +
+                      "' (allowed: position velocity yaw yaw_rate height attitude "
+                      "angular_velocity feet all)");
   }
-  if (!(ch.position || ch.velocity || ch.yaw || ch.yaw_rate)) c.fail(key, "names no channel");
+  if (named == 0) c.fail(key, "names no channel");
   return ch;
 }
 

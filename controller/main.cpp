@@ -27,7 +27,8 @@ int main(int argc, char** argv) {
         "archive", po::value<std::string>()->default_value(""),
         "archive file to load at start; empty: wait for EVOLOCO_ARCHIVE on the bus")(
         "control.mode", po::value<std::string>()->default_value("real-time"),
-        "real-time (fixed-rate loop) or lockstep (one command per state)")(
+        "real-time (fixed-rate loop), lockstep (one command per state) or state-triggered (real "
+        "time, each arriving state starts a tick: a sensor-clocked loop)")(
         "control.state_timeout_ms", po::value<double>()->default_value(50),
         "ms without a robot state -> stale-state fault and damping")(
         "control.status_rate", po::value<double>()->default_value(10), "Hz, CONTROLLER_STATUS")(
@@ -56,8 +57,10 @@ int main(int argc, char** argv) {
       node.mode = evoloco::ControllerNodeOptions::Mode::kRealTime;
     else if (mode == "lockstep")
       node.mode = evoloco::ControllerNodeOptions::Mode::kLockstep;
+    else if (mode == "state-triggered")
+      node.mode = evoloco::ControllerNodeOptions::Mode::kStateTriggered;
     else
-      cfg.fail("control.mode", "must be real-time or lockstep");
+      cfg.fail("control.mode", "must be real-time, lockstep or state-triggered");
     node.state_timeout_s =
         cfg.get_in_range<double>("control.state_timeout_ms", 1.0, 60000.0) * 1e-3;
     node.status_rate_hz = cfg.get_in_range<double>("control.status_rate", 0.1, 1000.0);

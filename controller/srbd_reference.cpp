@@ -63,37 +63,7 @@ void SrbdReference::srbd_step(const MeasuredBase* measured) {
   const double dt = model.parameters().options.dt_s;
   prev_ = next_;
   ++k_;
-  if (closed_loop_gain_ > 0 && measured && k_ > 0) {
-    // Pull the horizontal motion towards the measured robot: COM x, y and their velocities,
-    // and the yaw (rotation about world z) with its rate. Height, roll and pitch
-    // stay the SRBD's own: feeding back the robot's sag under joint compliance closes a loop
-    // the policy never saw (the reference follows the sag, the robot follows the reference).
-    const Eigen::Matrix3d R_meas_srbd = anchor_R_.transpose() * measured->rot_world;
-    const Eigen::Vector3d com_offset_world = measured->rot_world * com_body_;
-    const Eigen::Vector3d omega_world = measured->rot_world * measured->angvel_body;
-    const Eigen::Vector3d p_meas =
-        anchor_R_.transpose() * (measured->pos_world + com_offset_world - anchor_p_);
-    const Eigen::Vector3d v_meas =
-        anchor_R_.transpose() * (measured->linvel_world + omega_world.cross(com_offset_world));
-    const double g = closed_loop_gain_;
-    const double gp = feedback_.position ? g : 0.0;
-    prev_.p_world.head<2>() += gp * (p_meas - prev_.p_world).head<2>();
-    const double gv = feedback_.velocity ? g : 0.0;
-    prev_.v_world.head<2>() += gv * (v_meas - prev_.v_world).head<2>();
-    const double yaw_meas = std::atan2(R_meas_srbd(1, 0), R_meas_srbd(0, 0));
-    const double yaw_srbd = std::atan2(prev_.R_world_body(1, 0), prev_.R_world_body(0, 0));
-    const double gy = feedback_.yaw ? g : 0.0;
-    prev_.R_world_body =
-        Eigen::AngleAxisd(gy * wrap_angle(yaw_meas - yaw_srbd), Eigen::Vector3d::UnitZ()).matrix() *
-        prev_.R_world_body;
-    const Eigen::Vector3d omega_srbd_world = prev_.R_world_body * prev_.omega_body;
-    const double omega_z_meas = (anchor_R_.transpose() * omega_world).z();
-    const double gw = feedback_.yaw_rate ? g : 0.0;
-    const Eigen::Vector3d omega_mix(
-        omega_srbd_world.x(), omega_srbd_world.y(),
-        omega_srbd_world.z() + gw * (omega_z_meas - omega_srbd_world.z()));
-    prev_.omega_body = prev_.R_world_body.transpose() * omega_mix;
-  }
+  if (closed_loop_gain_ > 0 && measured && k_ > 0) resynchronise(*measured);
   if (!valid_) return;  // hold the last valid state
   next_ = prev_;
   runner_.step(next_, params_, &forces_);
@@ -109,6 +79,55 @@ void SrbdReference::srbd_step(const MeasuredBase* measured) {
       liftoff_t_[i] = (k_ + 1) * dt;
       swing_[i] =
           SwingSpline(f.position_world, f.next_foothold_world, gait.swing_steps * dt, clearance_m_);
+    }
+  }
+}
+
+void SrbdReference::resynchronise(const MeasuredBase& measured) {
+  // The measured robot in the SRBD's frame: COM = trunk + R com_body.
+  const Eigen::Matrix3d R_meas = anchor_R_.transpose() * measured.rot_world;
+  const Eigen::Vector3d com_offset_world = measured.rot_world * com_body_;
+  const Eigen::Vector3d omega_world = measured.rot_world * measured.angvel_body;
+  const Eigen::Vector3d p_meas =
+      anchor_R_.transpose() * (measured.pos_world + com_offset_world - anchor_p_);
+  const Eigen::Vector3d v_meas =
+      anchor_R_.transpose() * (measured.linvel_world + omega_world.cross(com_offset_world));
+  const Eigen::Vector3d omega_meas = anchor_R_.transpose() * omega_world;  // SRBD frame
+  const double g = closed_loop_gain_;
+  const ClosedLoopChannels& ch = feedback_;
+  const auto mix = [g](double& x, double target, bool on) {
+    if (on) x += g * (target - x);
+  };
+  for (int a = 0; a < 2; ++a) {
+    mix(prev_.p_world[a], p_meas[a], ch.position);
+    mix(prev_.v_world[a], v_meas[a], ch.velocity);
+  }
+  mix(prev_.p_world.z(), p_meas.z(), ch.height);
+  mix(prev_.v_world.z(), v_meas.z(), ch.height);
+  // Orientation: the target keeps the SRBD's yaw or its roll/pitch where they are not fed back,
+  // and the state moves a fraction g along the geodesic towards it.
+  const double yaw_meas = heading_yaw(R_meas);
+  const double yaw_srbd = heading_yaw(prev_.R_world_body);
+  const Eigen::Matrix3d tilt_meas = rz(yaw_meas).transpose() * R_meas;  // roll/pitch part
+  const Eigen::Matrix3d tilt_srbd = rz(yaw_srbd).transpose() * prev_.R_world_body;
+  const Eigen::Matrix3d R_target =
+      rz(ch.yaw ? yaw_meas : yaw_srbd) * (ch.attitude ? tilt_meas : tilt_srbd);
+  const Eigen::Matrix3d R_old = prev_.R_world_body;
+  prev_.R_world_body = R_old * so3_exp(g * so3_log(R_old.transpose() * R_target));
+  Eigen::Vector3d omega_srbd = R_old * prev_.omega_body;  // world (SRBD frame)
+  if (ch.angular_velocity) {
+    omega_srbd += g * (omega_meas - omega_srbd);
+  } else {
+    mix(omega_srbd.z(), omega_meas.z(), ch.yaw_rate);
+  }
+  prev_.omega_body = prev_.R_world_body.transpose() * omega_srbd;
+  if (ch.feet) {
+    for (int i = 0; i < prev_.num_feet; ++i) {
+      FootState& f = prev_.feet[i];
+      if (!f.stance) continue;
+      const Eigen::Vector3d foot = anchor_R_.transpose() * (measured.foot_pos_world[i] - anchor_p_);
+      f.position_world.x() += g * (foot.x() - f.position_world.x());
+      f.position_world.y() += g * (foot.y() - f.position_world.y());
     }
   }
 }

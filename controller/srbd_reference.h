@@ -9,10 +9,11 @@
 // the robot use): trunk = COM - R com_body. Everything is expressed in the robot's world via an
 // anchor (x, y, yaw) fixed when the walk starts, so a walk can start wherever the robot stands.
 //
-// Closed loop (beyond the paper): before each SRBD step the horizontal part of the body state
-// (COM x, y, their velocities, yaw and yaw rate) is pulled towards the measured one (by a gain;
-// 1 replaces it), so the policy reacts to where the robot really is and the footholds are
-// planned from it.
+// Closed loop (beyond the paper): before each SRBD step the body state is pulled towards the
+// measured one (by a gain; 1 replaces it), channel by channel: COM x, y and their velocities,
+// yaw and yaw rate, height and vertical velocity, roll and pitch, the full angular velocity, and
+// the stance feet placed where the robot's feet are. The policy then reacts to where the robot
+// really is and plans its footholds from it.
 #include <algorithm>
 #include <span>
 #include <vector>
@@ -38,20 +39,28 @@ struct ReferenceSample {
   Eigen::Vector3d com_pos_world = Eigen::Vector3d::Zero();
 };
 
-// Which parts of the horizontal state the closed loop feeds back (all by default).
+/// Which parts of the state the closed loop feeds back.
 struct ClosedLoopChannels {
-  bool position = true;  // COM x, y
-  bool velocity = true;  // COM vx, vy
+  bool position = true;  ///< COM x, y
+  bool velocity = true;  ///< COM vx, vy
   bool yaw = true;
   bool yaw_rate = true;
+  bool height = false;            ///< COM z and vz
+  bool attitude = false;          ///< roll and pitch
+  bool angular_velocity = false;  ///< the whole angular velocity (implies yaw_rate)
+  bool feet = false;              ///< stance feet at the robot's feet (x, y; the ground is z = 0)
+  static ClosedLoopChannels all() { return {true, true, true, true, true, true, true, true}; }
 };
 
-// Measured base for closed-loop re-synchronisation (trunk frame, as in robot_state_t).
+/// Measured robot for closed-loop re-synchronisation (trunk frame, as in robot_state_t).
 struct MeasuredBase {
   Eigen::Vector3d pos_world;
   Eigen::Matrix3d rot_world;
   Eigen::Vector3d linvel_world;
   Eigen::Vector3d angvel_body;
+  /// Foot contact points (bottom of the foot spheres, world), from the joint encoders by
+  /// forward kinematics; only read with ClosedLoopChannels::feet.
+  std::array<Eigen::Vector3d, kMaxFeet> foot_pos_world = zero_per_foot();
 };
 
 class SrbdReference {
@@ -86,6 +95,7 @@ class SrbdReference {
 
  private:
   void srbd_step(const MeasuredBase* measured);
+  void resynchronise(const MeasuredBase& measured);  // prev_ towards the measured robot
   void fill_sample();
 
   const PolicyRunner& runner_;

@@ -46,6 +46,8 @@ int main(int argc, char** argv) {
         "push.duration", po::value<double>()->default_value(0.0, "0.0"),
         "s, scripted push duration")("push.at", po::value<double>()->default_value(-1.0, "-1.0"),
                                      "s of simulated time of the scripted push; < 0: none")(
+        "push.frame", po::value<std::string>()->default_value("world"),
+        "frame of push.force: world, or heading (x along the trunk's heading, y left, z up)")(
         "realtime.fifo_priority", po::value<int>()->default_value(0),
         "SCHED_FIFO priority (1-99) with mlockall; 0: normal scheduling")(
         "realtime.cpu", po::value<int>()->default_value(-1), "pin to this CPU; -1: any");
@@ -74,6 +76,11 @@ int main(int argc, char** argv) {
     node.push_force_world = {force[0], force[1], force[2]};
     node.push_duration_s = cfg.get_in_range<double>("push.duration", 0.0, 1e6);
     node.push_at_s = cfg.get<double>("push.at");
+    const std::string push_frame = cfg.get<std::string>("push.frame");
+    if (push_frame != "world" && push_frame != "heading") {
+      cfg.fail("push.frame", "must be 'world' or 'heading'");
+    }
+    node.push_heading_frame = push_frame == "heading";
     const int priority = cfg.get_in_range<int>("realtime.fifo_priority", 0, 99);
     const int cpu = cfg.get_in_range<int>("realtime.cpu", -1, 4095);
 
@@ -97,10 +104,11 @@ int main(int argc, char** argv) {
 
     std::fprintf(stderr,
                  "evoloco-simulator: %s, %d joints, %d feet, %.2f kg, %s mode, dt %.4f s, %s, "
-                 "mu %.2f, on %s\n",
+                 "mu %.2f, payload %.2f kg, state delay %d steps, command loss %.3f, on %s\n",
                  sim.robot().name().c_str(), sim.robot().num_joints(), sim.world().num_feet(),
                  sim.world().total_mass(), mode.c_str(), params.world.dt_s,
-                 to_string(params.world.stepper), params.world.mu, bus.url().c_str());
+                 to_string(params.world.stepper), params.world.mu, params.world.payload_mass_kg,
+                 params.link.state_delay_steps, params.link.command_loss, bus.url().c_str());
     SimNode runner(sim, bus, node);
     return runner.run(g_stop);
   });

@@ -169,6 +169,19 @@ OdeWorld::OdeWorld(const RobotModel& robot, const WorldParams& params) : params_
     s.parts.emplace_back(inertial->mass, body_to_inertial.translation(),
                          r * i_urdf * r.transpose());
   }
+  if (params_.payload_mass_kg > 0) {
+    // The payload box on the trunk (body 0, whose frame is the trunk link frame at q = 0).
+    const double m = params_.payload_mass_kg;
+    const Eigen::Vector3d size(0.2, 0.2, 0.1);
+    const Eigen::Vector3d sq = size.cwiseProduct(size);
+    const Eigen::Matrix3d box =
+        (m / 12.0) *
+        Eigen::Vector3d(sq.y() + sq.z(), sq.x() + sq.z(), sq.x() + sq.y()).asDiagonal();
+    const Eigen::Vector3d at = bodies_[0].zero_pose.inverse() * params_.payload_offset_trunk;
+    sums[0].m += m;
+    sums[0].first_moment += m * at;
+    sums[0].parts.emplace_back(m, at, box);
+  }
   for (size_t bi = 0; bi < bodies_.size(); ++bi) {
     Body& b = bodies_[bi];
     const MassSum& s = sums[bi];

@@ -50,6 +50,10 @@ struct WorldParams {
   double max_correcting_vel = 1.0;             // m/s, cap on contact correction velocity
   int max_contacts_per_pair = 4;               // contact points per geom pair
   bool joint_limits = true;                    // hinge stops at the URDF limits
+  // A payload fixed to the trunk that only the simulator knows about (model error): a solid
+  // 0.2 x 0.2 x 0.1 m box of this mass whose centre is at payload_offset_trunk (trunk frame).
+  double payload_mass_kg = 0;
+  Eigen::Vector3d payload_offset_trunk = Eigen::Vector3d::Zero();  // m
 };
 
 class OdeWorld {

@@ -101,7 +101,11 @@ void SimNode::publish_state() {
 
 void SimNode::step_once(int64_t clock_us) {
   if (!push_done_ && options_.push_at_s >= 0 && sim_.time_s() >= options_.push_at_s - 1e-9) {
-    sim_.push(options_.push_force_world, options_.push_duration_s);
+    if (options_.push_heading_frame) {
+      sim_.push_heading(options_.push_force_world, options_.push_duration_s);
+    } else {
+      sim_.push(options_.push_force_world, options_.push_duration_s);
+    }
     push_done_ = true;
   }
   if (clock_us < 0) {

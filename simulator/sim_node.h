@@ -31,7 +31,8 @@ struct NodeOptions {
   bool lockstep_exit_on_timeout = true;
   Eigen::Vector3d push_force_world = Eigen::Vector3d::Zero();  // N, scripted push
   double push_duration_s = 0;                                  // s
-  double push_at_s = -1;  // s of simulated time; < 0: no scripted push
+  double push_at_s = -1;            // s of simulated time; < 0: no scripted push
+  bool push_heading_frame = false;  // push force in the trunk's heading frame, not the world's
 };
 
 class SimNode {

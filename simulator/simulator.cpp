@@ -42,6 +42,8 @@ const char* to_string(CommandVerdict verdict) {
       return "seq not increasing";
     case CommandVerdict::kStale:
       return "answers a state too old or not yet published";
+    case CommandVerdict::kLost:
+      return "lost on the link";
   }
   return "?";
 }
@@ -50,7 +52,9 @@ Simulator::Simulator(RobotModel robot, const SimulatorParams& params)
     : robot_(std::move(robot)),
       params_(params),
       world_(robot_, params.world),
-      n_(robot_.num_joints()) {
+      n_(robot_.num_joints()),
+      sensor_rng_(params.sensor.seed),
+      link_rng_(params.link.seed) {
   state_ = robot_state_t{};  // LCM structs do not initialise their members
   state_.flags = 0;
   state_.rejected_stale = state_.rejected_out_of_order = state_.rejected_nonfinite = 0;
@@ -69,8 +73,12 @@ Simulator::Simulator(RobotModel robot, const SimulatorParams& params)
   state_.foot_names = robot_.foot_names();
   state_.foot_contact.assign(state_.num_feet, false);
   state_.foot_force_world.assign(state_.num_feet, std::vector<double>(3, 0.0));
+  if (params_.sensor.any() || params_.link.state_delay_steps > 0) {
+    ring_.resize(static_cast<size_t>(std::max(0, params_.link.state_delay_steps)) + 1);
+  }
   reset();
   state_.seq = 0;  // the first state
+  measure(true);
 }
 
 void Simulator::reset() {
@@ -92,6 +100,52 @@ void Simulator::reset(const Eigen::Isometry3d& base_pose_world, const Eigen::Vec
   tau_.setZero();
   torque_clamped_ = false;
   update_state();
+  measure(true);
+}
+
+void Simulator::measure(bool restart) {
+  if (ring_.empty()) return;
+  const int n = static_cast<int>(ring_.size());
+  ring_head_ = (ring_head_ + 1) % n;
+  robot_state_t& m = ring_[ring_head_];
+  m = state_;  // same sizes after the first: the vectors keep their storage
+  const SensorNoise& sn = params_.sensor;
+  if (sn.any()) {
+    std::normal_distribution<double> normal(0.0, 1.0);
+    const auto noise = [&](double std_dev) {
+      return std_dev > 0 ? std_dev * normal(sensor_rng_) : 0;
+    };
+    for (int j = 0; j < n_; ++j) {
+      m.q[j] += noise(sn.joint_pos_std_rad);
+      m.qd[j] += noise(sn.joint_vel_std_rad_s);
+    }
+    for (int a = 0; a < 3; ++a) {
+      m.base_pos_world[a] += noise(sn.base_pos_std_m);
+      m.base_linvel_world[a] += noise(sn.base_vel_std_m_s);
+      m.base_angvel_body[a] += noise(sn.base_angvel_std_rad_s);
+    }
+    if (sn.base_rot_std_rad > 0) {
+      const Eigen::Vector3d w(noise(sn.base_rot_std_rad), noise(sn.base_rot_std_rad),
+                              noise(sn.base_rot_std_rad));
+      const Eigen::Quaterniond q_true(m.base_quat_world[0], m.base_quat_world[1],
+                                      m.base_quat_world[2], m.base_quat_world[3]);
+      const double angle = w.norm();
+      const Eigen::Quaterniond dq = angle > 1e-12
+                                        ? Eigen::Quaterniond(Eigen::AngleAxisd(angle, w / angle))
+                                        : Eigen::Quaterniond::Identity();
+      const Eigen::Quaterniond q = (q_true * dq).normalized();  // error in the body frame
+      m.base_quat_world[0] = q.w();
+      m.base_quat_world[1] = q.x();
+      m.base_quat_world[2] = q.y();
+      m.base_quat_world[3] = q.z();
+    }
+  }
+  if (restart) {
+    // After a reset nothing older exists: every slot holds the new state.
+    for (int i = 0; i < n; ++i)
+      if (i != ring_head_) ring_[i] = m;
+  }
+  published_ = (ring_head_ + 1) % n;  // the oldest: state_delay_steps behind the newest
 }
 
 int64_t Simulator::sim_clock_us() const {
@@ -135,6 +189,7 @@ void Simulator::reject(CommandVerdict verdict, const joint_command_t& c) {
       ++state_.rejected_stale;
       break;
     case CommandVerdict::kAccepted:
+    case CommandVerdict::kLost:
       return;
   }
   state_.flags |= robot_state_t::FLAG_CMD_REJECTED;
@@ -148,6 +203,10 @@ CommandVerdict Simulator::set_command(const joint_command_t& command) {
 }
 
 CommandVerdict Simulator::set_command(const joint_command_t& c, int64_t clock_us) {
+  if (params_.link.command_loss > 0 &&
+      std::uniform_real_distribution<double>(0.0, 1.0)(link_rng_) < params_.link.command_loss) {
+    return CommandVerdict::kLost;
+  }
   const CommandVerdict verdict = validate(c);
   if (verdict != CommandVerdict::kAccepted) {
     reject(verdict, c);
@@ -170,6 +229,12 @@ CommandVerdict Simulator::set_command(const joint_command_t& c, int64_t clock_us
 void Simulator::push(const Eigen::Vector3d& force_world, double duration_s) {
   push_force_world_ = force_world;
   push_until_s_ = world_.time_s() + duration_s;
+}
+
+void Simulator::push_heading(const Eigen::Vector3d& force_heading, double duration_s) {
+  const Eigen::Matrix3d R = world_.base_pose_world().linear();
+  const double yaw = std::atan2(R(1, 0), R(0, 0));
+  push(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) * force_heading, duration_s);
 }
 
 void Simulator::compute_torques(int64_t clock_us) {
@@ -212,6 +277,7 @@ void Simulator::step(int64_t clock_us) {
     state_.flags &= ~robot_state_t::FLAG_PUSHING;
   }
   update_state();
+  measure(false);
 }
 
 void Simulator::update_state() {

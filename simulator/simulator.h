@@ -18,14 +18,41 @@
 
 #include <cstdint>
 #include <optional>
+#include <random>
+#include <vector>
 
 #include "core/robot/robot_model.h"
 #include "simulator/ode_world.h"
 
 namespace evoloco {
 
+// Noise on the published state, as an IMU, joint encoders and a state estimator would add it:
+// white Gaussian, independent per sample and axis, drawn from `seed`. 0 standard deviation: none.
+struct SensorNoise {
+  uint64_t seed = 1;
+  double joint_pos_std_rad = 0;      // encoder
+  double joint_vel_std_rad_s = 0;    // encoder velocity (differenced)
+  double base_pos_std_m = 0;         // state estimator position
+  double base_vel_std_m_s = 0;       // state estimator velocity
+  double base_rot_std_rad = 0;       // IMU orientation, rotation vector per axis (body frame)
+  double base_angvel_std_rad_s = 0;  // IMU gyroscope
+  bool any() const {
+    return joint_pos_std_rad > 0 || joint_vel_std_rad_s > 0 || base_pos_std_m > 0 ||
+           base_vel_std_m_s > 0 || base_rot_std_rad > 0 || base_angvel_std_rad_s > 0;
+  }
+};
+
+// The link between the robot and its controller: the state arrives late, commands get lost.
+struct LinkParams {
+  int state_delay_steps = 0;  // the published state is this many physics steps old
+  double command_loss = 0;    // probability that a command never reaches the robot
+  uint64_t seed = 1;          // of the losses
+};
+
 struct SimulatorParams {
   WorldParams world;
+  SensorNoise sensor;
+  LinkParams link;
   double watchdog_s = 0.020;       // s without an accepted command -> damping
   double damping_kd = 2.0;         // N m s/rad, damping mode: tau = -kd qd
   int64_t max_state_age = 10;      // a command answering a state older than newest - this is stale
@@ -33,7 +60,16 @@ struct SimulatorParams {
   double start_clearance_m = 0.0;  // m, feet above the ground at reset()
 };
 
-enum class CommandVerdict { kAccepted, kWrongSize, kNonFinite, kBadGain, kOutOfOrder, kStale };
+// kLost: dropped by the link (LinkParams::command_loss) before it reached the robot; not counted.
+enum class CommandVerdict {
+  kAccepted,
+  kWrongSize,
+  kNonFinite,
+  kBadGain,
+  kOutOfOrder,
+  kStale,
+  kLost
+};
 const char* to_string(CommandVerdict verdict);
 
 class Simulator {
@@ -54,16 +90,23 @@ class Simulator {
 
   // Force (N, world) at the trunk COM for duration_s of simulated time, replacing any push.
   void push(const Eigen::Vector3d& force_world, double duration_s);
+  // The same with the force given in the heading frame (x forward along the trunk's heading,
+  // y to its left, z up), rotated into the world at the trunk's yaw now.
+  void push_heading(const Eigen::Vector3d& force_heading, double duration_s);
 
   // One physics step; the state becomes seq + 1.
   void step();
   void step(int64_t clock_us);
 
-  // The newest state (seq counts steps since construction; utime is simulated time).
-  const robot_state_t& state() const { return state_; }
+  // The state as published, what a controller sees: the newest one, or with link.state_delay
+  // the one that many steps older, with the sensor noise (seq counts steps since
+  // construction; utime is simulated time at the measurement).
+  const robot_state_t& state() const { return published_ < 0 ? state_ : ring_[published_]; }
   // Same state with flags the caller owns (e.g. FLAG_PAUSED) added: the process uses it.
-  robot_state_t& mutable_state() { return state_; }
-  int64_t seq() const { return state_.seq; }
+  robot_state_t& mutable_state() { return published_ < 0 ? state_ : ring_[published_]; }
+  int64_t seq() const { return state().seq; }
+  // The true newest state (no noise, no delay): what the evaluation of a run compares with.
+  const robot_state_t& true_state() const { return state_; }
   double time_s() const { return world_.time_s(); }
   bool watchdog_tripped() const { return (state_.flags & robot_state_t::FLAG_WATCHDOG) != 0; }
   bool fallen() const { return fallen_; }
@@ -79,6 +122,8 @@ class Simulator {
   void reject(CommandVerdict verdict, const joint_command_t& command);
   void compute_torques(int64_t clock_us);
   void update_state();
+  // Fills the published state (noise, delay) from state_; `restart` after a reset.
+  void measure(bool restart);
 
   const RobotModel robot_;
   const SimulatorParams params_;
@@ -98,6 +143,12 @@ class Simulator {
   double push_until_s_ = 0;
   bool torque_clamped_ = false;
   bool fallen_ = false;
+
+  // Measurement and link (only used when noise or a delay is configured).
+  std::mt19937_64 sensor_rng_, link_rng_;
+  std::vector<robot_state_t> ring_;  // the last state_delay_steps + 1 measured states
+  int ring_head_ = 0;                // newest
+  int published_ = -1;               // index in ring_; -1: state_ itself
 };
 
 }  // namespace evoloco

@@ -1,5 +1,6 @@
 #include "simulator/simulator_options.h"
 
+#include <cmath>
 #include <numbers>
 
 namespace evoloco {
@@ -40,6 +41,28 @@ void add_simulator_options(po::options_description& options) {
       "deg, trunk tilt beyond which the robot is flagged fallen")(
       "sim.start_clearance", po::value<double>()->default_value(0.0, "0.0"),
       "m, feet above the ground at start and at a reset to the nominal stance");
+  // Perturbations (evoloco-robustness; docs/simulator.md): all off by default.
+  options.add_options()("payload.mass_kg", po::value<double>()->default_value(0.0, "0"),
+                        "kg, payload box fixed to the trunk (unknown to the controller)")(
+      "payload.offset", po::value<std::string>()->default_value("0 0 0"),
+      "m, trunk frame: centre of the payload box")(
+      "sensor.seed", po::value<int>()->default_value(1), "seed of the sensor noise")(
+      "sensor.joint_pos_std", po::value<double>()->default_value(0.0, "0"),
+      "rad, encoder noise on q (white, per sample)")(
+      "sensor.joint_vel_std", po::value<double>()->default_value(0.0, "0"), "rad/s, noise on qd")(
+      "sensor.base_pos_std", po::value<double>()->default_value(0.0, "0"),
+      "m, state-estimator noise on the base position")("sensor.base_vel_std",
+                                                       po::value<double>()->default_value(0.0, "0"),
+                                                       "m/s, noise on the base linear velocity")(
+      "sensor.base_rot_std_deg", po::value<double>()->default_value(0.0, "0"),
+      "deg per axis, IMU noise on the base orientation")(
+      "sensor.base_angvel_std", po::value<double>()->default_value(0.0, "0"),
+      "rad/s, gyroscope noise on the base angular velocity")(
+      "link.state_delay_ms", po::value<double>()->default_value(0.0, "0"),
+      "ms, the published state is this old (whole physics steps)")(
+      "link.command_loss", po::value<double>()->default_value(0.0, "0"),
+      "fraction [0, 1) of commands lost before they reach the robot")(
+      "link.seed", po::value<int>()->default_value(1), "seed of the command losses");
 }
 
 SimulatorParams simulator_params(const Config& cfg) {
@@ -71,6 +94,30 @@ SimulatorParams simulator_params(const Config& cfg) {
   p.fall_tilt_rad =
       cfg.get_in_range<double>("safety.fall_tilt_deg", 0.0, 180.0) * std::numbers::pi / 180.0;
   p.start_clearance_m = cfg.get_in_range<double>("sim.start_clearance", 0.0, 10.0);
+  w.payload_mass_kg = cfg.get_in_range<double>("payload.mass_kg", 0.0, 1000.0);
+  const auto offset = cfg.get_numbers("payload.offset", 3);
+  w.payload_offset_trunk = {offset[0], offset[1], offset[2]};
+  SensorNoise& sn = p.sensor;
+  sn.seed = static_cast<uint64_t>(cfg.get_in_range<int>("sensor.seed", 0, 2'000'000'000));
+  sn.joint_pos_std_rad = cfg.get_in_range<double>("sensor.joint_pos_std", 0.0, 1.0);
+  sn.joint_vel_std_rad_s = cfg.get_in_range<double>("sensor.joint_vel_std", 0.0, 100.0);
+  sn.base_pos_std_m = cfg.get_in_range<double>("sensor.base_pos_std", 0.0, 1.0);
+  sn.base_vel_std_m_s = cfg.get_in_range<double>("sensor.base_vel_std", 0.0, 10.0);
+  sn.base_rot_std_rad =
+      cfg.get_in_range<double>("sensor.base_rot_std_deg", 0.0, 45.0) * std::numbers::pi / 180.0;
+  sn.base_angvel_std_rad_s = cfg.get_in_range<double>("sensor.base_angvel_std", 0.0, 100.0);
+  const double delay_s = cfg.get_in_range<double>("link.state_delay_ms", 0.0, 1000.0) * 1e-3;
+  p.link.state_delay_steps = static_cast<int>(std::lround(delay_s / w.dt_s));
+  if (std::abs(p.link.state_delay_steps * w.dt_s - delay_s) > 1e-9) {
+    cfg.fail("link.state_delay_ms", "must be a whole number of physics steps (physics.dt)");
+  }
+  if (p.link.state_delay_steps > 0 && p.link.state_delay_steps >= p.max_state_age) {
+    cfg.fail("link.state_delay_ms",
+             "delays every state by at least safety.max_state_age steps: every command would be "
+             "rejected as stale");
+  }
+  p.link.command_loss = cfg.get_in_range<double>("link.command_loss", 0.0, 0.999);
+  p.link.seed = static_cast<uint64_t>(cfg.get_in_range<int>("link.seed", 0, 2'000'000'000));
   return p;
 }
 

@@ -39,7 +39,7 @@ CellTracking track_cell(const RobotModel& robot, const SimulatorParams& sim_para
   ctrl.request(req);
   req.command = policy_select_t::COMMAND_WALK;
   req.cell = cell;
-  bool walk_requested = false, walking = false;
+  bool walk_requested = false, walking = false, pushed = false;
   Eigen::Vector3d robot_start = Eigen::Vector3d::Zero(), ref_start = Eigen::Vector3d::Zero();
   std::vector<double> compute_us;
   compute_us.reserve(static_cast<size_t>((options.walk_s + options.stand_s) / ctrl_params.dt_s) +
@@ -61,15 +61,20 @@ CellTracking track_cell(const RobotModel& robot, const SimulatorParams& sim_para
         std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
     if (!walking && ctrl.mode() == controller_status_t::MODE_WALK) {
       walking = true;
-      robot_start = base_pose_of(sim.state()).pos_world;
-      ref_start = ctrl.reference()->sample().base_pos_world;
+      robot_start = base_pose_of(sim.true_state()).pos_world;
+      ref_start = ctrl.nominal_reference()->sample().base_pos_world;
+    }
+    if (walking && !pushed && options.push_at_walk_s >= 0 &&
+        out.walked_s >= options.push_at_walk_s - 0.5 * ctrl_params.dt_s) {
+      sim.push_heading(options.push_force_heading, options.push_duration_s);
+      pushed = true;
     }
     sim.set_command(cmd);
     for (int s = 0; s < options.physics_per_tick; ++s) sim.step();
     if (walking) {
       if (options.trace_every > 0 && residual_n % options.trace_every == 0) {
         const ReferenceSample& ref = ctrl.reference()->sample();
-        const BasePose robot_base = base_pose_of(sim.state());
+        const BasePose robot_base = base_pose_of(sim.true_state());
         out.trace.push_back({out.walked_s, ref.base_pos_world, roll_pitch_yaw(ref.base_rot_world),
                              robot_base.pos_world, roll_pitch_yaw(robot_base.rot_world)});
       }
@@ -90,12 +95,12 @@ CellTracking track_cell(const RobotModel& robot, const SimulatorParams& sim_para
     if (walking && out.walked_s >= options.walk_s - 0.5 * ctrl_params.dt_s) break;
   }
   if (!walking && !out.fell) out.fault = "never started walking: " + ctrl.status().fault_text;
-  const Eigen::Vector3d robot_end = base_pose_of(sim.state()).pos_world;
+  const Eigen::Vector3d robot_end = base_pose_of(sim.true_state()).pos_world;
   out.robot_x = robot_end.x() - robot_start.x();
   out.robot_y = robot_end.y() - robot_start.y();
-  if (walking && ctrl.reference()) {
-    // The reference trunk moved from the robot's start pose (the walk's anchor).
-    const Eigen::Vector3d ref_end = ctrl.reference()->sample().base_pos_world;
+  if (walking && ctrl.nominal_reference()) {
+    // The planned trunk moved from the robot's start pose (the walk's anchor).
+    const Eigen::Vector3d ref_end = ctrl.nominal_reference()->sample().base_pos_world;
     out.srbd_x = ref_end.x() - ref_start.x();
     out.srbd_y = ref_end.y() - ref_start.y();
   }

@@ -17,6 +17,11 @@ struct TrackOptions {
   double stand_s = 0.6;      // s standing (stand-up included) before the walk
   int physics_per_tick = 1;  // simulator steps per controller tick (dt_control / dt_physics)
   int trace_every = 0;       // > 0: record a TraceRow every this many ticks while walking
+  // A push on the trunk at this time into the walk (s; < 0: none), in the heading frame of the
+  // trunk at that moment (x forward, y left, z up), for push_duration_s.
+  double push_at_walk_s = -1;
+  Eigen::Vector3d push_force_heading = Eigen::Vector3d::Zero();  // N
+  double push_duration_s = 0.1;
 };
 
 // Reference and robot trunk while walking (world; yaw/roll/pitch as Euler ZYX, rad).
@@ -29,9 +34,11 @@ struct TraceRow {
 struct CellTracking {
   int cell = -1;
   bool fell = false;
-  std::string fault;                // why it stopped early, "" when it walked the whole time
-  double walked_s = 0;              // s of walking before a fall/fault
-  double srbd_x = 0, srbd_y = 0;    // m, SRBD COM displacement over the walk, world
+  std::string fault;    // why it stopped early, "" when it walked the whole time
+  double walked_s = 0;  // s of walking before a fall/fault
+  // m, displacement over the walk of the policy's open-loop SRBD plan (the reference trunk in
+  // open loop; in closed loop the never re-synchronised shadow plan), world.
+  double srbd_x = 0, srbd_y = 0;
   double robot_x = 0, robot_y = 0;  // m, robot trunk displacement over the walk, world
   double position_error_ratio = 0;  // |robot - srbd| / |srbd|
   double heading_error_deg = 0;     // angle between the two displacements
@@ -41,6 +48,7 @@ struct CellTracking {
 };
 
 // Tracks one cell. `robot` and the parameters are shared; the archive is already loaded.
+// The robot's pose is the simulator's truth (not the published, possibly noisy or late state).
 CellTracking track_cell(const RobotModel& robot, const SimulatorParams& sim_params,
                         const ControllerParams& ctrl_params, const archive_t& archive, int cell,
                         const TrackOptions& options);

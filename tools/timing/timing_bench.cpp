@@ -170,7 +170,7 @@ PhaseResult run_phase(const BenchOptions& o, const std::string& name, int load_w
                                      "--lcm.channel_suffix",
                                      o.channel_suffix,
                                      "--control.mode",
-                                     "real-time",
+                                     o.control_mode,
                                      "--control.auto_stand",
                                      "true",
                                      "--timing.warmup",

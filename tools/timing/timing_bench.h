@@ -33,6 +33,7 @@ struct BenchOptions {
   // more, so that a stalled machine cannot end the run in damping).
   double state_timeout_ms = 50;
   int simulator_cpu = 0;  // -1: any
+  std::string control_mode = "real-time";  // evoloco-controller control.mode: or state-triggered
 };
 
 struct PhaseResult {

@@ -44,7 +44,10 @@ int main(int argc, char** argv) {
         "lock-memory", po::value<bool>()->default_value(true), "mlockall in the controller")(
         "controller-cpu", po::value<int>()->default_value(1),
         "CPU of the controller; -1: any (so on a one-CPU machine)")(
-        "simulator-cpu", po::value<int>()->default_value(0), "CPU of the simulator; -1: any");
+        "simulator-cpu", po::value<int>()->default_value(0), "CPU of the simulator; -1: any")(
+        "control-mode", po::value<std::string>()->default_value("real-time"),
+        "controller loop: real-time (its own 1 kHz clock) or state-triggered (each arriving "
+        "state starts a tick)");
     if (!cfg.parse(argc, argv)) return 0;
 
     evoloco::BenchOptions o;
@@ -73,6 +76,10 @@ int main(int argc, char** argv) {
             ? -1
             : cfg.get_in_range<int>("controller-cpu", -1, static_cast<int>(cpus) - 1);
     o.simulator_cpu = cfg.get_in_range<int>("simulator-cpu", -1, static_cast<int>(cpus) - 1);
+    o.control_mode = cfg.get<std::string>("control-mode");
+    if (o.control_mode != "real-time" && o.control_mode != "state-triggered") {
+      cfg.fail("control-mode", "must be real-time or state-triggered");
+    }
     const evoloco::BusOptions bus = evoloco::bus_options(cfg);
     o.url = bus.url.empty() ? (std::getenv("LCM_DEFAULT_URL") ? std::getenv("LCM_DEFAULT_URL")
                                                               : evoloco::kDefaultLcmUrl)
