@@ -121,8 +121,8 @@ int ControllerNode::run(const volatile std::sig_atomic_t& stop) {
       // by the watchdog deadline at the latest, so a silent robot is damped on time.
       int64_t wait_ms = std::max<int64_t>(1, timeout_ns / 1'000'000);
       if (triggered && have_state_) {
-        wait_ms = std::clamp<int64_t>((last_state_ns + timeout_ns - now0) / 1'000'000 + 1, 1,
-                                      wait_ms);
+        wait_ms =
+            std::clamp<int64_t>((last_state_ns + timeout_ns - now0) / 1'000'000 + 1, 1, wait_ms);
       }
       const int64_t status_wait_ms = std::max<int64_t>(1, status_ns / 1'000'000);
       bus_.handle_timeout_ms(static_cast<int>(std::min(wait_ms, status_wait_ms)));

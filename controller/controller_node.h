@@ -36,12 +36,12 @@ struct ControllerNodeOptions {
 
 // Per-tick timing over the whole run after the warm-up (histograms: no allocation per tick).
 struct TickTimes {
-  TickHistogram period{100'000};    // us, start of one tick to the start of the next
-  TickHistogram compute{100'000};   // us, tick start (newest state taken) to command published
+  TickHistogram period{100'000};   // us, start of one tick to the start of the next
+  TickHistogram compute{100'000};  // us, tick start (newest state taken) to command published
   // us, wake-up after the absolute deadline (real-time), after the state arrived (triggered)
   TickHistogram lateness{100'000};
-  int64_t overruns = 0;             // periods skipped while recording
-  int64_t first_tick_ns = -1;       // CLOCK_MONOTONIC of the first recorded tick
+  int64_t overruns = 0;        // periods skipped while recording
+  int64_t first_tick_ns = -1;  // CLOCK_MONOTONIC of the first recorded tick
   int64_t last_tick_ns = -1;
   int64_t ticks() const { return compute.count(); }
   // Recorded ticks per second of wall time between the first and the last (0 when < 2 ticks).
@@ -86,7 +86,7 @@ class ControllerNode {
   size_t window_n_ = 0;
   int64_t overruns_ = 0;
   double state_age_ms_ = 0;
-  int64_t first_state_ns_ = -1;  // CLOCK_MONOTONIC of the first state
+  int64_t first_state_ns_ = -1;   // CLOCK_MONOTONIC of the first state
   int64_t last_ticked_seq_ = -1;  // state-triggered: seq of the last state answered
   TickTimes times_;
 };

@@ -32,7 +32,7 @@ struct BenchOptions {
   // ms without a state before the controller faults and damps (its default; a test may allow
   // more, so that a stalled machine cannot end the run in damping).
   double state_timeout_ms = 50;
-  int simulator_cpu = 0;  // -1: any
+  int simulator_cpu = 0;                   // -1: any
   std::string control_mode = "real-time";  // evoloco-controller control.mode: or state-triggered
 };
 

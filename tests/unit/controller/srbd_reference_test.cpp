@@ -5,6 +5,7 @@
 #include <fstream>
 #include <random>
 
+#include "controller/wbik.h"
 #include "core/srbd/srbd_config.h"
 #include "tests/support/subprocess.h"
 
@@ -150,6 +151,37 @@ TEST(SrbdReference, ClosedLoopGainAndChannelsChooseWhatIsFedBack) {
   EXPECT_NEAR(yaw_only.base_pos_world.x(), open.base_pos_world.x(), 1e-3);
   EXPECT_NEAR(yaw_only.base_pos_world.y(), open.base_pos_world.y(), 1e-3);
   EXPECT_NEAR(std::atan2(yaw_only.base_rot_world(1, 0), yaw_only.base_rot_world(0, 0)), 0.2, 0.01);
+}
+
+TEST(SrbdReference, ClosedLoopOnAllChannelsTakesTheWholeBaseStateAndTheStanceFeet) {
+  const auto world = trot_world();
+  SrbdReference ref(world->runner(), kComBody, 0.15);
+  ref.start(small_random_policy(world->runner().shape(), 4), 0, 0, 0, 1.0,
+            ClosedLoopChannels::all());
+  const ReferenceSample start = ref.sample();
+  MeasuredBase m;
+  m.pos_world = Eigen::Vector3d(0.1, 0.05, 0.43);
+  m.rot_world = (Eigen::AngleAxisd(0.2, Eigen::Vector3d::UnitZ()) *
+                 Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitX()))
+                    .matrix();
+  m.linvel_world = Eigen::Vector3d::Zero();
+  m.angvel_body = Eigen::Vector3d::Zero();
+  for (int i = 0; i < start.num_feet; ++i)
+    m.foot_pos_world[i] = start.foot_pos_world[i] + Eigen::Vector3d(0.02, -0.01, 0);
+  // Re-synchronised at the start of the second SRBD step: the sample there is the measurement.
+  for (int k = 0; k < 10; ++k) ref.advance(0.001, &m);
+  const ReferenceSample& r = ref.sample();
+  EXPECT_NEAR((r.base_pos_world - m.pos_world).norm(), 0, 1e-9);
+  EXPECT_NEAR(rotation_log(r.base_rot_world.transpose() * m.rot_world).norm(), 0, 1e-9);
+  int stance = 0;
+  for (int i = 0; i < r.num_feet; ++i) {
+    if (!r.stance[i]) continue;
+    ++stance;
+    EXPECT_NEAR(r.foot_pos_world[i].x(), m.foot_pos_world[i].x(), 1e-9) << "foot " << i;
+    EXPECT_NEAR(r.foot_pos_world[i].y(), m.foot_pos_world[i].y(), 1e-9) << "foot " << i;
+    EXPECT_NEAR(r.foot_pos_world[i].z(), 0, 1e-9);  // the SRBD's ground
+  }
+  EXPECT_GT(stance, 0);
 }
 
 }  // namespace

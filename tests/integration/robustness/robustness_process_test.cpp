@@ -1,0 +1,102 @@
+// evoloco-robustness end to end on a small evolved archive: a CI-sized subset (6 cells, 2
+// scenarios, both loops), checked against evoloco-track on the same cells.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <fstream>
+#include <set>
+
+#include <nlohmann/json.hpp>
+
+#include "tests/support/subprocess.h"
+
+namespace evoloco {
+namespace {
+
+using namespace std::chrono_literals;
+using testing::Subprocess;
+
+nlohmann::json read_json(const std::filesystem::path& path) {
+  std::ifstream f(path);
+  EXPECT_TRUE(f.good()) << path;
+  return nlohmann::json::parse(f);
+}
+
+class RobustnessProcess : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = std::make_unique<testing::ScratchDir>("robustness");
+    // Seeded, budget by evaluations: the same archive on every run and thread count.
+    Subprocess evolver({testing::bin_path("evoloco-evolver").string(), "--config",
+                        testing::source_path("config/evolver/trot.ini").string(), "--seed", "1",
+                        "--budget-evals", "40000", "--threads", "2", "--out",
+                        (dir_->path() / "evolved").string(), "--no-lcm", "--quiet"},
+                       dir_->path() / "evolver.log");
+    ASSERT_EQ(evolver.wait_for(300s).value_or(-1), 0);
+  }
+  static void TearDownTestSuite() { dir_.reset(); }
+  static std::string archive() { return (dir_->path() / "evolved" / "archive.lcmbin").string(); }
+  static inline std::unique_ptr<testing::ScratchDir> dir_;
+};
+
+TEST_F(RobustnessProcess, SubsetWritesOneEntryPerScenarioAndLoopAndItsNominalIsEvolocoTrack) {
+  const std::string cells = "0 30 60 90 120 150";
+  const auto out = dir_->path() / "suite";
+  Subprocess suite({testing::bin_path("evoloco-robustness").string(), "--config",
+                    testing::source_path("config/track.ini").string(), "--archive", archive(),
+                    "--out", out.string(), "--cells", cells, "--scenarios", "nominal payload_6kg",
+                    "--loop", "both", "--threads", "2"},
+                   dir_->path() / "suite.log");
+  ASSERT_EQ(suite.wait_for(300s).value_or(-1), 0) << testing::read_text(dir_->path() / "suite.log");
+  const std::string log = testing::read_text(dir_->path() / "suite.log");
+  EXPECT_NE(log.find("| payload_6kg |"), std::string::npos) << log;
+
+  const nlohmann::json doc = read_json(out / "robustness.json");
+  ASSERT_EQ(doc["scenarios"].size(), 4u);
+  std::set<std::pair<std::string, std::string>> seen;
+  for (const auto& s : doc["scenarios"]) {
+    seen.insert({s["name"], s["loop"]});
+    EXPECT_EQ(s["cells"], 6);
+    EXPECT_GE(s["survived"].get<int>(), 0);
+    EXPECT_LE(s["survived"].get<int>(), 6);
+    EXPECT_EQ(s["survived"].get<int>() + static_cast<int>(s["fell"].size()), 6);
+    EXPECT_GE(s["median_position_error_ratio"].get<double>(), 0.0);
+    EXPECT_GE(s["median_heading_error_deg"].get<double>(), 0.0);
+  }
+  const std::set<std::pair<std::string, std::string>> expected{{"nominal", "open"},
+                                                               {"nominal", "closed"},
+                                                               {"payload_6kg", "open"},
+                                                               {"payload_6kg", "closed"}};
+  EXPECT_EQ(seen, expected);
+
+  // The nominal open-loop row is what evoloco-track measures on the same cells.
+  const auto track_out = dir_->path() / "track";
+  Subprocess track({testing::bin_path("evoloco-track").string(), "--config",
+                    testing::source_path("config/track.ini").string(), "--archive", archive(),
+                    "--out", track_out.string(), "--cells", cells, "--threads", "2"},
+                   dir_->path() / "track.log");
+  ASSERT_EQ(track.wait_for(300s).value_or(-1), 0);
+  const nlohmann::json t = read_json(track_out / "tracking.json");
+  const nlohmann::json& nominal_open = doc["scenarios"][0];
+  ASSERT_EQ(nominal_open["name"], "nominal");
+  ASSERT_EQ(nominal_open["loop"], "open");
+  EXPECT_EQ(nominal_open["survived"], t["tracked"]);
+  EXPECT_NEAR(nominal_open["median_position_error_ratio"].get<double>(),
+              t["median_position_error_ratio"].get<double>(), 1e-4);
+  EXPECT_NEAR(nominal_open["median_heading_error_deg"].get<double>(),
+              t["median_heading_error_deg"].get<double>(), 1e-3);
+}
+
+TEST_F(RobustnessProcess, AnUnknownScenarioIsAnErrorNamingTheOption) {
+  Subprocess suite({testing::bin_path("evoloco-robustness").string(), "--archive", archive(),
+                    "--out", (dir_->path() / "bad").string(), "--scenarios", "nominal earthquake"},
+                   dir_->path() / "bad.log");
+  EXPECT_NE(suite.wait_for(60s).value_or(0), 0);
+  const std::string log = testing::read_text(dir_->path() / "bad.log");
+  EXPECT_NE(log.find("scenarios"), std::string::npos) << log;
+  EXPECT_NE(log.find("earthquake"), std::string::npos) << log;
+  EXPECT_FALSE(std::filesystem::exists(dir_->path() / "bad" / "robustness.json"));
+}
+
+}  // namespace
+}  // namespace evoloco
