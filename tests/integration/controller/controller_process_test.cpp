@@ -27,7 +27,9 @@ const std::string kUrl = "udpm://239.255.76.67:7667?ttl=0";
 
 struct Stack {
   // archive: a file to load; empty: the random-policy fixture.
-  Stack(const std::string& mode, const std::string& tag, const std::string& archive = "")
+  // ctrl_mode: the controller's control.mode when it differs from the simulator's.
+  Stack(const std::string& mode, const std::string& tag, const std::string& archive = "",
+        const std::string& ctrl_mode = "")
       : dir("ctrl-" + tag), bus({kUrl, ""}) {
     const std::string archive_file =
         archive.empty() ? (dir.path() / "archive.lcmbin").string() : archive;
@@ -50,9 +52,9 @@ struct Stack {
     ctrl = std::make_unique<Subprocess>(
         std::vector<std::string>{testing::bin_path("evoloco-controller").string(), "--config",
                                  testing::source_path("config/controller.ini").string(),
-                                 "--control.mode", mode, "--lcm.url", kUrl, "--archive",
-                                 archive_file, "--control.stand_up_s", "0.5",
-                                 "--control.auto_stand", "true"},
+                                 "--control.mode", ctrl_mode.empty() ? mode : ctrl_mode,
+                                 "--lcm.url", kUrl, "--archive", archive_file,
+                                 "--control.stand_up_s", "0.5", "--control.auto_stand", "true"},
         dir.path() / "ctrl.log");
   }
   bool wait_for(const std::function<bool()>& pred, std::chrono::milliseconds timeout) {
@@ -175,6 +177,28 @@ TEST(ControllerProcess, KillingTheSimulatorMakesTheControllerReportStaleStateAnd
       5s))
       << s.logs();
   EXPECT_NE(s.status.fault_text.find("no robot state"), std::string::npos) << s.status.fault_text;
+  EXPECT_EQ(s.ctrl->stop(), 0);
+}
+
+// State-triggered: each ROBOT_STATE of the real-time simulator starts a tick; the stale-state
+// watchdog still damps when the robot goes silent.
+TEST(ControllerProcess, StateTriggeredAnswersEveryStateStandsAndDampsWhenTheRobotIsSilent) {
+  ASSERT_TRUE(testing::udpm_available());
+  Stack s("real-time", "triggered", "", "state-triggered");
+  ASSERT_TRUE(s.wait_for([&] { return s.status.mode == controller_status_t::MODE_STAND; }, 30s))
+      << s.logs();
+  ASSERT_TRUE(s.wait_for([&] { return s.sim_time() > 1.5; }, 30s));
+  EXPECT_NEAR(s.height(), 0.497, 0.03);
+  // The robot accepts the commands (they answer its states) and stands on them.
+  EXPECT_GT(s.state.last_command_seq, 100) << s.logs();
+  s.sim->signal(SIGKILL);
+  EXPECT_TRUE(s.wait_for(
+      [&] {
+        return s.status.mode == controller_status_t::MODE_DAMP &&
+               (s.status.faults & controller_status_t::FAULT_STALE_STATE);
+      },
+      5s))
+      << s.logs();
   EXPECT_EQ(s.ctrl->stop(), 0);
 }
 
