@@ -55,7 +55,7 @@ TEST_F(RobustnessProcess, SubsetWritesOneEntryPerScenarioAndLoopAndItsNominalIsE
   ASSERT_EQ(doc["scenarios"].size(), 4u);
   std::set<std::pair<std::string, std::string>> seen;
   for (const auto& s : doc["scenarios"]) {
-    seen.insert({s["name"], s["loop"]});
+    seen.insert({s["name"].get<std::string>(), s["loop"].get<std::string>()});
     EXPECT_EQ(s["cells"], 6);
     EXPECT_GE(s["survived"].get<int>(), 0);
     EXPECT_LE(s["survived"].get<int>(), 6);
