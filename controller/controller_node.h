@@ -8,6 +8,11 @@
 //     received again (the robot re-sends it when the answer was lost) gets the same command
 //     again, re-stamped with a new seq, without a new tick; an older state arriving late (a
 //     duplicate) is ignored. So a lost, duplicated or late message changes nothing in the run.
+//   state-triggered: real time clocked by the robot's sensor loop, as hardware drivers with a
+//     sensor-clocked loop run: each arriving ROBOT_STATE starts a tick at once (no waiting for
+//     the controller's own clock); no state for state_timeout -> stale fault and damping; a
+//     state that arrived but was never answered (seq gap: the controller was busy) counts as an
+//     overrun; lateness is the time from the state's arrival to the tick.
 // Messages are encoded into preallocated buffers: the loop itself does not allocate.
 #include <evoloco/controller_status_t.hpp>
 #include <evoloco/policy_select_t.hpp>
@@ -23,7 +28,7 @@
 namespace evoloco {
 
 struct ControllerNodeOptions {
-  enum class Mode { kRealTime, kLockstep };
+  enum class Mode { kRealTime, kLockstep, kStateTriggered };
   Mode mode = Mode::kRealTime;
   double state_timeout_s = 0.02;          // real-time: no fresh state for this long: fault, damping
   double lockstep_state_timeout_s = 2.0;  // lockstep: the same (the robot re-sends meanwhile)
@@ -35,11 +40,12 @@ struct ControllerNodeOptions {
 
 // Per-tick timing over the whole run after the warm-up (histograms: no allocation per tick).
 struct TickTimes {
-  TickHistogram period{100'000};    // us, start of one tick to the start of the next
-  TickHistogram compute{100'000};   // us, tick start (newest state taken) to command published
-  TickHistogram lateness{100'000};  // us, wake-up after the absolute deadline (real-time mode)
-  int64_t overruns = 0;             // periods skipped while recording
-  int64_t first_tick_ns = -1;       // CLOCK_MONOTONIC of the first recorded tick
+  TickHistogram period{100'000};   // us, start of one tick to the start of the next
+  TickHistogram compute{100'000};  // us, tick start (newest state taken) to command published
+  // us, wake-up after the absolute deadline (real-time), after the state arrived (triggered)
+  TickHistogram lateness{100'000};
+  int64_t overruns = 0;        // periods skipped while recording
+  int64_t first_tick_ns = -1;  // CLOCK_MONOTONIC of the first recorded tick
   int64_t last_tick_ns = -1;
   int64_t ticks() const { return compute.count(); }
   // Recorded ticks per second of wall time between the first and the last (0 when < 2 ticks).
@@ -95,6 +101,7 @@ class ControllerNode {
   int64_t states_nonfinite_ = 0;
   int64_t states_out_of_order_ = 0;
   int states_behind_ = 0;  // older states in a row
+  int64_t last_ticked_seq_ = -1;  // state-triggered: seq of the last state answered
   TickTimes times_;
 };
 

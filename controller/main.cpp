@@ -27,9 +27,11 @@ int main(int argc, char** argv) {
         "archive", po::value<std::string>()->default_value(""),
         "archive file to load at start; empty: wait for EVOLOCO_ARCHIVE on the bus")(
         "control.mode", po::value<std::string>()->default_value("real-time"),
-        "real-time (fixed-rate loop) or lockstep (one command per state)")(
+        "real-time (fixed-rate loop), lockstep (one command per state) or state-triggered (real "
+        "time, each arriving state starts a tick: a sensor-clocked loop)")(
         "control.state_timeout_ms", po::value<double>()->default_value(20),
-        "ms without a robot state -> stale-state fault and damping (real-time mode)")(
+        "ms without a robot state -> stale-state fault and damping (real-time and "
+        "state-triggered modes)")(
         "control.lockstep_state_timeout_ms", po::value<double>()->default_value(2000),
         "lockstep mode: ms without a robot state -> stale-state fault and damping (the robot "
         "re-sends a state it has no answer to; keep this above its lockstep.resend_ms)")(
@@ -59,8 +61,10 @@ int main(int argc, char** argv) {
       node.mode = evoloco::ControllerNodeOptions::Mode::kRealTime;
     else if (mode == "lockstep")
       node.mode = evoloco::ControllerNodeOptions::Mode::kLockstep;
+    else if (mode == "state-triggered")
+      node.mode = evoloco::ControllerNodeOptions::Mode::kStateTriggered;
     else
-      cfg.fail("control.mode", "must be real-time or lockstep");
+      cfg.fail("control.mode", "must be real-time, lockstep or state-triggered");
     node.state_timeout_s =
         cfg.get_in_range<double>("control.state_timeout_ms", 1.0, 60000.0) * 1e-3;
     node.lockstep_state_timeout_s =

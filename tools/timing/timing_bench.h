@@ -42,6 +42,7 @@ struct BenchOptions {
   double blackout_at_s =
       -1;  // s into the measurement: SIGUSR1 to the relay (a blackout); < 0: none
   std::vector<std::string> simulator_args;  // appended to the simulator's command line
+  std::string control_mode = "real-time";  // evoloco-controller control.mode: or state-triggered
 };
 
 struct PhaseResult {
