@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <fstream>
 #include <iterator>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 #include <vector>
@@ -69,55 +70,75 @@ void EvolverRun::save_checkpoint() const {
   std::filesystem::rename(tmp, opt_.checkpoint);
 }
 
-bool EvolverRun::load_checkpoint() {
-  std::ifstream in(opt_.checkpoint, std::ios::binary);
-  if (!in) return false;  // nothing to resume: a fresh run
-  const std::string where = "checkpoint '" + opt_.checkpoint.string() + "': ";
+Checkpoint read_checkpoint(std::istream& in, const std::string& source) {
+  const std::string where = "checkpoint '" + source + "': ";
   std::string line;
   if (!std::getline(in, line) || line != kMagic) {
     throw std::runtime_error(where + "not an evoloco checkpoint");
   }
-  uint64_t seed = 0, config_hash = 0;
-  size_t nbytes = 0;
+  Checkpoint ck;
+  RunCounters& c = ck.counters;
+  int64_t nbytes = -1;
+  std::set<std::string> seen;
   for (int k = 0; k < 10; ++k) {
     std::string key;
     if (!(in >> key)) throw std::runtime_error(where + "truncated header");
+    if (!seen.insert(key).second) throw std::runtime_error(where + "repeated key '" + key + "'");
     if (key == "seed")
-      in >> seed;
+      in >> ck.seed;
     else if (key == "config_hash")
-      in >> config_hash;
+      in >> ck.config_hash;
     else if (key == "generation")
-      in >> c_.generation;
+      in >> c.generation;
     else if (key == "evaluations")
-      in >> c_.evaluations;
+      in >> c.evaluations;
     else if (key == "steps")
-      in >> c_.steps;
+      in >> c.steps;
     else if (key == "invalid")
-      in >> c_.invalid;
+      in >> c.invalid;
     else if (key == "wall_s")
-      in >> c_.wall_s;
+      in >> c.wall_s;
     else if (key == "full_coverage_s")
-      in >> c_.full_coverage_s;
+      in >> c.full_coverage_s;
     else if (key == "full_coverage_evaluations")
-      in >> c_.full_coverage_evaluations;
+      in >> c.full_coverage_evaluations;
     else if (key == "archive_bytes")
       in >> nbytes;
     else
       throw std::runtime_error(where + "unknown header key '" + key + "'");
     if (!in) throw std::runtime_error(where + "bad value for '" + key + "'");
   }
-  in.get();  // the newline after the header
-  if (seed != opt_.seed) {
-    throw std::runtime_error(where + "was written with seed " + std::to_string(seed) +
+  if (in.get() != '\n') throw std::runtime_error(where + "no newline after the header");
+  // The size comes from the file: check it against the bytes that are there before allocating.
+  const std::streampos body = in.tellg();
+  in.seekg(0, std::ios::end);
+  const std::streamoff left = in.tellg() - body;
+  in.seekg(body);
+  if (!in || body < 0 || nbytes != left) {
+    throw std::runtime_error(where + "archive_bytes " + std::to_string(nbytes) + " but " +
+                             std::to_string(left) + " bytes follow the header");
+  }
+  std::vector<char> bytes(static_cast<size_t>(nbytes));
+  in.read(bytes.data(), static_cast<std::streamsize>(nbytes));
+  if (in.gcount() != nbytes) throw std::runtime_error(where + "truncated");
+  ck.cells = decode_archive(bytes.data(), bytes.size(), source);
+  return ck;
+}
+
+bool EvolverRun::load_checkpoint() {
+  std::ifstream in(opt_.checkpoint, std::ios::binary);
+  if (!in) return false;  // nothing to resume: a fresh run
+  const std::string where = "checkpoint '" + opt_.checkpoint.string() + "': ";
+  Checkpoint ck = read_checkpoint(in, opt_.checkpoint.string());
+  if (ck.seed != opt_.seed) {
+    throw std::runtime_error(where + "was written with seed " + std::to_string(ck.seed) +
                              ", this run has seed " + std::to_string(opt_.seed));
   }
-  if (config_hash != text_hash(opt_.config_text)) {
+  if (ck.config_hash != text_hash(opt_.config_text)) {
     throw std::runtime_error(where + "was written with a different configuration");
   }
-  std::vector<char> bytes(nbytes);
-  in.read(bytes.data(), static_cast<std::streamsize>(nbytes));
-  if (static_cast<size_t>(in.gcount()) != nbytes) throw std::runtime_error(where + "truncated");
-  from_archive(me_, decode_archive(bytes.data(), bytes.size(), opt_.checkpoint.string()));
+  from_archive(me_, ck.cells);
+  c_ = ck.counters;
   return true;
 }
 

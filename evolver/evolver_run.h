@@ -3,9 +3,12 @@
 // report. A run is fixed by its seed: the batch of generation g depends only on (seed, g, the
 // archive), and evaluation results are written by index, so the thread count and an
 // interruption (checkpoint + resume) do not change the archive.
+#include <evoloco/archive_t.hpp>
+
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <istream>
 #include <memory>
 #include <string>
 
@@ -24,6 +27,21 @@ struct RunCounters {
   int64_t full_coverage_evaluations = -1;
   int64_t verified = 0;  // would-be elites re-evaluated by the verifier (this process only)
 };
+
+/// What a checkpoint file holds: a text header (one "key value" per line after the magic line)
+/// and then the cells, LCM-encoded as an archive_t of nominal network shape (P - 3)-1-1.
+struct Checkpoint {
+  uint64_t seed = 0;
+  uint64_t config_hash = 0;  // FNV-1a 64 of RunOptions::config_text
+  RunCounters counters;      // `verified` is not recorded (it counts this process only)
+  archive_t cells;
+};
+
+/// Reads a checkpoint from `in` (which must be seekable: the archive's size is checked against
+/// the bytes that follow the header). Throws std::runtime_error naming `source` and what is
+/// wrong: not a checkpoint, a missing, repeated, unknown or bad header key, an archive_bytes
+/// that disagrees with the file, or a corrupt archive (ArchiveError).
+Checkpoint read_checkpoint(std::istream& in, const std::string& source);
 
 struct RunOptions {
   uint64_t seed = 1;

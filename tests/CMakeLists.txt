@@ -29,3 +29,5 @@ foreach(dir unit integration timing)
     add_subdirectory(${dir})
   endif()
 endforeach()
+
+include(EvolocoFuzz)  # tests/fuzz: libFuzzer targets built with clang++-14 (label fuzz)
