@@ -1,5 +1,6 @@
 #include "core/config/config.h"
 
+#include <charconv>
 #include <cmath>
 #include <fstream>
 #include <iostream>
@@ -40,9 +41,11 @@ std::string any_to_text(const boost::any& value) {
   if (value.empty()) return "";
   if (auto p = boost::any_cast<std::string>(&value)) return *p;
   if (auto p = boost::any_cast<double>(&value)) {
-    std::ostringstream s;
-    s << *p;
-    return s.str();
+    // The shortest text that reads back as the same double: the effective text is recorded in
+    // archives and parsed again by the controller, which must run the evolver's very model.
+    char text[32];
+    const auto end = std::to_chars(text, text + sizeof text, *p).ptr;
+    return std::string(text, end);
   }
   if (auto p = boost::any_cast<int>(&value)) return std::to_string(*p);
   if (auto p = boost::any_cast<int64_t>(&value)) return std::to_string(*p);

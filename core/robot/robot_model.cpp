@@ -239,7 +239,7 @@ RobotModel RobotModel::from_urdf_string(const std::string& xml, const std::strin
   m.nominal_q_ = Eigen::Map<const Eigen::VectorXd>(nominal_q.data(), nominal_q.size());
   for (int i = 0; i < m.num_joints(); ++i) {
     const JointInfo& j = m.joints_[i];
-    if (m.nominal_q_[i] < j.lower || m.nominal_q_[i] > j.upper) {
+    if (!(m.nominal_q_[i] >= j.lower && m.nominal_q_[i] <= j.upper)) {  // NaN too
       fail("nominal position " + std::to_string(m.nominal_q_[i]) + " of joint '" + j.name +
            "' is outside its limits");
     }

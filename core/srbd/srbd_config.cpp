@@ -81,7 +81,10 @@ SrbdSetup srbd_setup(const Config& c) {
   s.robot_file = resolve_project_path(c.get_path("robot.description")).string();
   std::vector<int> phases;
   for (double v : c.get_numbers("gait.initial_phase")) {
-    if (v != std::floor(v) || v < 0) c.fail("gait.initial_phase", "must hold whole steps >= 0");
+    // Bounded before the cast: a double beyond int's range does not convert (UB).
+    if (!(v == std::floor(v) && v >= 0 && v <= 100000)) {
+      c.fail("gait.initial_phase", "must hold whole steps in [0, 100000]");
+    }
     phases.push_back(static_cast<int>(v));
   }
   const int cycle = c.get_in_range<int>("gait.cycle_steps", 2, 100000);

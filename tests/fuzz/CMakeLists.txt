@@ -35,7 +35,7 @@ target_link_libraries(fuzz_lcmtypes INTERFACE PkgConfig::LCM)
 # The modules under test, from the project's sources (core/CMakeLists.txt's files but timing/,
 # which no decode path reaches).
 set(FUZZ_CORE_SOURCES)
-foreach(dir archive config robot srbd policy transport)
+foreach(dir archive config robot srbd policy transport security)
   file(GLOB dir_sources CONFIGURE_DEPENDS ${EVOLOCO_SOURCE_DIR}/core/${dir}/*.cpp)
   list(APPEND FUZZ_CORE_SOURCES ${dir_sources})
 endforeach()
@@ -45,7 +45,7 @@ target_include_directories(fuzz_core PUBLIC ${EVOLOCO_SOURCE_DIR})
 target_compile_definitions(fuzz_core PRIVATE EVOLOCO_SOURCE_DIR="${EVOLOCO_SOURCE_DIR}")
 target_link_libraries(fuzz_core
   PUBLIC fuzz_lcmtypes Eigen3::Eigen Boost::program_options evoloco::kdl urdfdom::urdfdom_model
-         Threads::Threads ${CONSOLE_BRIDGE_LIB})
+         Threads::Threads ${CONSOLE_BRIDGE_LIB} PkgConfig::SODIUM)
 
 # Only the evolver and logger files the targets reach (the evaluators are not decode paths).
 add_library(fuzz_evolver STATIC

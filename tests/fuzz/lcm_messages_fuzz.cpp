@@ -9,6 +9,7 @@
 //    the type cannot say.
 #include <evoloco/archive_cell_t.hpp>
 #include <evoloco/archive_t.hpp>
+#include <evoloco/auth_t.hpp>
 #include <evoloco/controller_status_t.hpp>
 #include <evoloco/evolver_progress_t.hpp>
 #include <evoloco/joint_command_t.hpp>
@@ -64,5 +65,6 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   try_type<evoloco::policy_select_t>(data, size);
   try_type<evoloco::sim_control_t>(data, size);
   try_type<evoloco::run_info_t>(data, size);
+  try_type<evoloco::auth_t>(data, size);
   return 0;
 }

@@ -162,6 +162,19 @@ TEST(Config, EffectiveTextRoundTrips) {
   EXPECT_EQ(g.cfg.get<std::string>("control.mode"), "real-time");
 }
 
+TEST(Config, EffectiveTextKeepsEveryDigitOfADouble) {
+  // Archives record the effective text and the controller runs the model it describes: a
+  // value printed to 6 digits (0.0123457) would be another model (found by fuzzing).
+  Fixture f({"--control.ratio", "0.0123456789", "--control.rate", "0.1"});
+  ASSERT_TRUE(f.parse());
+  Fixture g({});
+  g.cfg.parse_ini_text(f.cfg.effective_text(), "effective text");
+  EXPECT_EQ(g.cfg.get<double>("control.ratio"), 0.0123456789);
+  EXPECT_EQ(g.cfg.get<double>("control.rate"), 0.1);
+  EXPECT_NE(f.cfg.effective_text().find("rate = 0.1\n"), std::string::npos)
+      << "shortest form, not 0.10000000000000001: " << f.cfg.effective_text();
+}
+
 TEST(Config, IniTextWithOverridesAndUnknownKeys) {
   Fixture f({});
   f.cfg.parse_ini_text("seed = 5\nbudget = 3\n[control]\nrate = 200\nmode = lockstep\n", "archive",

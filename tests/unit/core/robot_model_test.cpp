@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <fstream>
 #include <regex>
 
@@ -184,6 +185,18 @@ TEST(RobotModel, BadJointsAreNamed) {
       urdf, std::regex("(<joint name=\"LF_KFE\"[^]*?)lower=\"-2.6\" upper=\"-0.1\""),
       "$1lower=\"-0.1\" upper=\"-2.6\"");
   expect_error(swapped, kFeet, "LF_KFE");
+}
+
+TEST(RobotModel, NonFiniteNominalStanceIsRefused) {
+  // "nan" parses as a number; it is within no limits (found by fuzzing the robot INI).
+  auto q = nominal();
+  q[0] = std::nan("");
+  try {
+    RobotModel::from_urdf_string(anymal_urdf(), "base", kFeet, q, "test.urdf");
+    ADD_FAILURE() << "a NaN nominal position was accepted";
+  } catch (const RobotModelError& e) {
+    EXPECT_NE(std::string(e.what()).find("LF_HAA"), std::string::npos) << e.what();
+  }
 }
 
 TEST(RobotModel, BrokenXmlAndMissingFilesAreNamed) {

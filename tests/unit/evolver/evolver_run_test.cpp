@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 
 #include "core/archive/archive_file.h"
 #include "core/srbd/srbd_config.h"
@@ -134,6 +136,37 @@ TEST(EvolverRun, RefusesACheckpointOfAnotherSeed) {
   o.resume = true;
   o.config_text = "test";
   EXPECT_THROW(EvolverRun(me, ev, o), std::runtime_error);
+}
+
+TEST(EvolverRun, ReadsItsCheckpointAndRefusesALyingSize) {
+  const SrbdWorld world(short_setup());
+  testing::ScratchDir dir("evolver_checkpoint_size");
+  const auto ckpt = dir.path() / "checkpoint.bin";
+  run_to_end(world, 1, 64, ckpt, true);
+  std::ifstream in(ckpt, std::ios::binary);
+  const std::string text{std::istreambuf_iterator<char>(in), {}};
+  std::istringstream good(text);
+  const Checkpoint ck = read_checkpoint(good, "good");
+  EXPECT_EQ(ck.counters.evaluations, 64);
+  EXPECT_EQ(ck.cells.num_cells, small_settings().num_cells);
+  // archive_bytes comes from the file: a huge one used to be allocated before any check
+  // (found by fuzzing); now it is compared with the bytes that follow the header.
+  const auto at = text.find("archive_bytes ");
+  ASSERT_NE(at, std::string::npos);
+  const std::string lying =
+      text.substr(0, at) + "archive_bytes 999999999999" + text.substr(text.find('\n', at));
+  std::istringstream bad(lying);
+  try {
+    read_checkpoint(bad, "lying.bin");
+    ADD_FAILURE() << "a checkpoint with a wrong archive_bytes was read";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("archive_bytes 999999999999"), std::string::npos)
+        << e.what();
+  }
+  // A repeated key (so another one is missing) is refused too.
+  const auto seed_at = text.find("seed ");
+  std::istringstream repeated(text.substr(0, seed_at) + "seed 1\n" + text.substr(seed_at));
+  EXPECT_THROW(read_checkpoint(repeated, "repeated.bin"), std::runtime_error);
 }
 
 // With the reference as verifier, the batched run's archive holds reference results only:

@@ -63,5 +63,17 @@ TEST(SrbdConfig, BadValuesAreNamed) {
   }
 }
 
+TEST(SrbdConfig, PhasesBeyondAnIntAreNamedNotCast) {
+  // 1e300 steps used to reach static_cast<int> (undefined behaviour; found by fuzzing).
+  for (const char* phases : {"1e300 0 0 0", "inf 0 0 0", "nan 0 0 0", "-1 0 0 0"}) {
+    try {
+      srbd_setup_from_text(std::string("[gait]\ninitial_phase = ") + phases + "\n");
+      ADD_FAILURE() << phases << ": no error";
+    } catch (const ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find("gait.initial_phase"), std::string::npos) << e.what();
+    }
+  }
+}
+
 }  // namespace
 }  // namespace evoloco
