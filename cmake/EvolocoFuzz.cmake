@@ -64,7 +64,8 @@ ExternalProject_Add(fuzz_targets
 
 # The targets (one harness tests/fuzz/<name>_fuzz.cpp each); seeds in tests/fuzz/corpus/<name>/,
 # crash inputs found earlier in tests/fuzz/regressions/<name>/.
-set(EVOLOCO_FUZZ_TARGETS archive_file checkpoint log_reader config_ini robot_urdf robot_ini)
+set(EVOLOCO_FUZZ_TARGETS archive_file checkpoint log_reader config_ini robot_urdf robot_ini
+    message_auth)
 if(EXISTS ${PROJECT_SOURCE_DIR}/core/transport/message_codec.h)
   list(APPEND EVOLOCO_FUZZ_TARGETS lcm_messages)
 endif()
