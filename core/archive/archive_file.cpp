@@ -81,7 +81,7 @@ archive_t decode_archive(const void* data, size_t size, const std::string& sourc
     case DecodeStatus::kForeignFingerprint:
       throw ArchiveError(where + "not an evoloco archive_t (foreign LCM fingerprint)");
     case DecodeStatus::kTrailingBytes:
-      throw ArchiveError(where + "corrupt (" + detail + ")");
+      throw ArchiveError(where + "corrupt (trailing bytes: " + detail + ")");
     case DecodeStatus::kTruncated:
     case DecodeStatus::kBadLength:
       throw ArchiveError(where + "truncated or corrupt (" + detail + ")");
