@@ -8,9 +8,12 @@
 // archive), results are written by index, and the budget counts whole batches, so the archive
 // is a function of (config, seed, evaluation budget): not of the thread count, the number of
 // ranks, timing, or an interruption (checkpoint + resume).
+#include <evoloco/archive_t.hpp>
+
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <istream>
 #include <memory>
 #include <string>
 #include <vector>
@@ -38,6 +41,23 @@ struct RunCounters {
   double session_s = 0;    // s of this session's run()
   int64_t session_batches = 0;
 };
+
+/// What a checkpoint file holds (format 2): a text header (one "key value" per line after the
+/// magic line), then the cells, LCM-encoded as an archive_t, then the pipeline's pending
+/// candidates (the generation evaluated but not yet inserted).
+struct Checkpoint {
+  uint64_t seed = 0;
+  uint64_t config_hash = 0;  // FNV-1a 64 of RunOptions::config_text
+  RunCounters counters;      // `verified` and the session figures are not recorded
+  archive_t cells;
+  std::vector<char> pending;  // encoded candidates (evolver/byte_buffer.h), read by the run
+};
+
+/// Reads a checkpoint from `in` (which must be seekable: the sizes in the header are checked
+/// against the bytes that follow it before anything is allocated). Throws std::runtime_error
+/// naming `source` and what is wrong: not a checkpoint, format 1, a missing, repeated, unknown
+/// or bad header key, sizes that disagree with the file, or a corrupt archive (ArchiveError).
+Checkpoint read_checkpoint(std::istream& in, const std::string& source);
 
 /// An elite-to-be: genome `index` of a batch whose evaluation would improve the archive.
 struct Candidate {
