@@ -8,6 +8,9 @@ endif()
 option(EVOLOCO_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(EVOLOCO_NATIVE "Optimise for this machine's CPU (-march=native)" ON)
 option(EVOLOCO_BUILD_TESTS "Build the tests" ON)
+# The browser viewer needs three.js from npm (scripts/setup runs `npm ci` in viewer/web).
+# AUTO: build it when three.js is installed, else warn and skip; ON: require it; OFF: skip.
+set(EVOLOCO_VIEWER AUTO CACHE STRING "Build evoloco-viewer and evoloco-log view (AUTO, ON, OFF)")
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -40,7 +43,7 @@ set(EVOLOCO_SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR})
 enable_testing()
 
 # Modules, in dependency order. A folder is a module; each has its own CMakeLists.txt.
-foreach(module lcmtypes core evolver simulator controller logger tools)
+foreach(module lcmtypes core evolver simulator controller logger viewer tools)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()

@@ -3,6 +3,7 @@
 //   evoloco-log export LOG --out DIR         one CSV per channel, every field decoded
 //   evoloco-log replay LOG [--speed S]       plays the log onto the bus
 //   evoloco-log verify LOG                   recomputes ROBOT_COMMAND from ROBOT_STATE
+//   evoloco-log view   LOG --out PAGE.html   a self-contained 3D replay page (viewer/)
 // Exit status: 0 fine, 1 the log is truncated/corrupt (the valid part was processed) or verify
 // found a difference, 2 bad usage or input.
 #include <signal.h>
@@ -27,6 +28,9 @@
 #include "logger/pd_hold_producer.h"
 #include "logger/replay.h"
 #include "logger/verify.h"
+#ifdef EVOLOCO_HAVE_VIEWER
+#include "viewer/replay_page.h"
+#endif
 
 namespace {
 
@@ -40,6 +44,7 @@ constexpr const char* kUsage =
     "  export  decode every message of the project's types into OUT/<channel>.csv\n"
     "  replay  play the log onto the LCM bus at a chosen speed and channel filter\n"
     "  verify  feed ROBOT_STATE to a command producer and compare with the logged ROBOT_COMMAND\n"
+    "  view    write a self-contained 3D replay page of the log (three.js inlined, no server)\n"
     "Run 'evoloco-log COMMAND --help' for a command's options.\n";
 
 std::atomic<bool> g_stop{false};
@@ -258,6 +263,62 @@ int cmd_verify(int argc, const char* const* argv) {
   return r.ok() ? 0 : 1;
 }
 
+int cmd_view(int argc, const char* const* argv) {
+#ifdef EVOLOCO_HAVE_VIEWER
+  Config cfg("evoloco-log view",
+             "writes one self-contained HTML page that replays the log in 3D: the robot from "
+             "its URDF, the SRBD reference as a ghost, footholds and swing targets, contact "
+             "forces, the path, the controller's mode, cell and faults, and the archive map. "
+             "three.js is inlined; the page opens from the file with no server. Robot states "
+             "are downsampled to --rate_hz frames per second of log time (docs/viewer.md).");
+  add_log_option(cfg);
+  cfg.options().add_options()                                                             //
+      ("out", value<std::string>(), "the page to write, e.g. replay.html")                //
+      ("rate_hz", value<double>()->default_value(30.0), "frames per second of log time")  //
+      ("robot", value<std::string>()->default_value("config/robots/anymal.ini"),
+       "robot description (URDF, trunk, feet)")  //
+      ("archive", value<std::string>()->default_value(""),
+       "archive file for the archive map; empty: the log's newest EVOLOCO_ARCHIVE, if any")  //
+      ("title", value<std::string>()->default_value(""), "page title");
+  if (!cfg.parse(argc, argv)) return 0;
+  if (!cfg.has("out")) throw evoloco::ConfigError("evoloco-log view: --out PAGE.html is required");
+  evoloco::ReplayPageOptions options;
+  options.rate_hz = cfg.get_in_range<double>("rate_hz", 0.1, 1000);
+  if (!cfg.get<std::string>("archive").empty()) options.archive_file = cfg.get_path("archive");
+  options.title = cfg.get<std::string>("title");
+  const auto robot =
+      evoloco::RobotModel::load(evoloco::resolve_project_path(cfg.get_path("robot")));
+  const std::string out = cfg.get<std::string>("out");
+  const auto s = evoloco::write_replay_page(log_path(cfg), robot, out, options);
+  std::printf(
+      "wrote %s: %lld frames at %g per s from %lld robot states, %.3f..%.3f s; %lld SRBD "
+      "references, %lld controller statuses; archive map: %s\n",
+      out.c_str(), s.frames, options.rate_hz, s.states, s.first_time_s, s.last_time_s, s.references,
+      s.statuses,
+      s.archive_source.empty()
+          ? "none"
+          : (std::to_string(s.archive_cells) + " cells (" + s.archive_source + ")").c_str());
+  if (s.undecodable > 0) {
+    std::fprintf(stderr,
+                 "evoloco-log view: warning: %lld messages did not decode and were skipped\n",
+                 s.undecodable);
+  }
+  if (s.log_error) {
+    std::fprintf(stderr, "evoloco-log view: error: %s (the page holds the events before it)\n",
+                 s.log_error->c_str());
+    return 1;
+  }
+  return 0;
+#else
+  (void)argc;
+  (void)argv;
+  std::fprintf(stderr,
+               "evoloco-log view: not built: three.js was missing at configure time (run "
+               "scripts/setup, then configure again)\n");
+  return 2;
+#endif
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -283,6 +344,7 @@ int main(int argc, char** argv) {
     if (command == "export") return cmd_export(n, sub.data());
     if (command == "replay") return cmd_replay(n, sub.data());
     if (command == "verify") return cmd_verify(n, sub.data());
+    if (command == "view") return cmd_view(n, sub.data());
     std::fprintf(stderr, "evoloco-log: unknown command '%s'\n%s", command.c_str(), kUsage);
     return 2;
   });

@@ -1,4 +1,4 @@
-foreach(dir core evolver simulator controller logger tools)
+foreach(dir core evolver simulator controller logger viewer tools)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

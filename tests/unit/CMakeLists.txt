@@ -1,4 +1,4 @@
-foreach(dir core evolver simulator controller logger)
+foreach(dir core evolver simulator controller logger viewer)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

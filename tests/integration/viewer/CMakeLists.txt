@@ -1,0 +1,20 @@
+# Viewer integration tests: a lockstep stack (simulator, controller, logger or viewer) over udpm
+# inside a private network namespace; the replay page and the live page in headless Chromium
+# (label browser too; skipped with a message when chromium is not installed), and the live
+# stream read by a Beast WebSocket client.
+if(TARGET viewer)
+  add_library(browser_support STATIC browser.cpp)
+  target_link_libraries(browser_support PUBLIC test_support)
+
+  evoloco_add_test(viewer_browser_test SOURCES viewer_browser_test.cpp
+                   LIBS viewer browser_support LABEL integration NETNS TIMEOUT 240)
+  set_property(TEST viewer_browser_test APPEND PROPERTY LABELS browser)
+  set_property(TEST viewer_browser_test APPEND PROPERTY ENVIRONMENT
+               "EVOLOCO_FIGURES_DIR=${CMAKE_BINARY_DIR}/figures")
+  add_dependencies(viewer_browser_test evoloco-simulator evoloco-controller evoloco-logger
+                   evoloco-log evoloco-viewer)
+
+  evoloco_add_test(viewer_live_test SOURCES viewer_live_test.cpp LIBS viewer
+                   LABEL integration NETNS TIMEOUT 120)
+  add_dependencies(viewer_live_test evoloco-simulator evoloco-controller evoloco-viewer)
+endif()
