@@ -105,22 +105,29 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
   void write_next() {
     writing_ = true;
     ws_.text(true);
+    // The message being written stays at the front of the queue (alive) until its handler.
     ws_.async_write(net::buffer(*queue_.front()),
                     [self = shared_from_this()](beast::error_code ec, size_t) {
                       self->queue_.pop_front();
-                      if (ec) return self->close();
-                      if (self->queue_.empty()) {
+                      if (ec) self->close();
+                      if (!self->open_ || self->queue_.empty()) {
                         self->writing_ = false;
-                      } else {
-                        self->write_next();
+                        if (!self->open_) self->queue_.clear();
+                        return;
                       }
+                      self->write_next();
                     });
   }
   void close() {
     if (!open_) return;
     open_ = false;
     --server_.counters.clients;
-    queue_.clear();
+    // Messages not yet started are dropped; one being written is released by its handler.
+    if (writing_) {
+      queue_.erase(queue_.begin() + 1, queue_.end());
+    } else {
+      queue_.clear();
+    }
   }
 
   websocket::stream<beast::tcp_stream> ws_;

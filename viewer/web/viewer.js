@@ -49,7 +49,11 @@ scene.add(new THREE.HemisphereLight(0xdde6f0, 0x30302a, 1.6));
 const sun = new THREE.DirectionalLight(0xffffff, 1.6);
 sun.position.set(3, -4, 6);
 scene.add(sun);
-const grid = new THREE.GridHelper(40, 80, 0x556070, 0x343b44);
+const ground = new THREE.Mesh(new THREE.PlaneGeometry(60, 60),
+  new THREE.MeshStandardMaterial({ color: 0x2a3038, roughness: 1 }));
+ground.position.z = -0.002;
+scene.add(ground);
+const grid = new THREE.GridHelper(40, 80, 0x8896a6, 0x4d5866);  // 0.5 m squares
 grid.rotation.x = Math.PI / 2;  // the helper lies in x-z: turn it into the x-y ground
 scene.add(grid);
 scene.add(new THREE.AxesHelper(0.3));
@@ -348,8 +352,26 @@ canvas.addEventListener('mousemove', (e) => {
 canvas.addEventListener('mouseleave', () => { $('tip').style.display = 'none'; });
 
 // ---- orbit camera that follows the robot ----
-const orbit = { azimuth: -2.2, elevation: 0.42, distance: 2.6, target: new THREE.Vector3(0, 0, 0.4), dragging: null };
+const orbit = { azimuth: -2.2, elevation: 0.38, distance: 2.1, target: new THREE.Vector3(0, 0, 0.4), dragging: null };
+// Drawing on demand: a frame is requested when something changed (or while a replay plays),
+// so an idle page costs nothing.
 let dirty = true;
+let frameRequested = false;
+let onFrame = null;  // the mode's per-frame step; returns true to be called again next frame
+function requestRender() {
+  if (frameRequested) return;
+  frameRequested = true;
+  requestAnimationFrame((now) => {
+    frameRequested = false;
+    const again = onFrame ? onFrame(now) : false;
+    render();
+    if (again) requestRender();
+  });
+}
+function markDirty() {
+  dirty = true;
+  requestRender();
+}
 function placeCamera() {
   const o = orbit, ce = Math.cos(o.elevation);
   camera.position.set(o.target.x + o.distance * ce * Math.cos(o.azimuth),
@@ -366,12 +388,12 @@ renderer.domElement.addEventListener('pointermove', (e) => {
   orbit.azimuth -= (e.clientX - orbit.dragging.x) * 0.008;
   orbit.elevation = Math.min(1.5, Math.max(-0.1, orbit.elevation + (e.clientY - orbit.dragging.y) * 0.008));
   orbit.dragging = { x: e.clientX, y: e.clientY };
-  dirty = true;
+  markDirty();
 });
 renderer.domElement.addEventListener('pointerup', () => { orbit.dragging = null; });
 renderer.domElement.addEventListener('wheel', (e) => {
   orbit.distance = Math.min(50, Math.max(0.4, orbit.distance * Math.exp(e.deltaY * 0.001)));
-  dirty = true;
+  markDirty();
   e.preventDefault();
 }, { passive: false });
 function follow(p) {
@@ -383,7 +405,7 @@ function resize() {
   renderer.setSize(w, h);
   camera.aspect = w / Math.max(h, 1);
   camera.updateProjectionMatrix();
-  dirty = true;
+  markDirty();
 }
 window.addEventListener('resize', resize);
 resize();
@@ -393,7 +415,7 @@ function showFrame(f, extra) {
   drawMarkers(f);
   drawHud(f, extra);
   follow(f.base.p);
-  dirty = true;
+  markDirty();
 }
 
 function render() {
@@ -441,6 +463,8 @@ function startReplay(frames) {
   const setPlaying = (on) => {
     if (on && state.t >= t1) state.t = t0;  // play again from the start
     state.playing = on;
+    state.last = performance.now();
+    if (on) requestRender();
     play.textContent = on ? 'pause' : 'play';
     body.dataset.playing = on ? '1' : '0';
   };
@@ -473,18 +497,16 @@ function startReplay(frames) {
   if (params.has('t')) { state.t = t0 + Number(params.get('t')); show(indexAt(state.t)); }
   if (params.has('speed')) speed.value = params.get('speed');
   setPlaying(params.get('play') === '1');
-  const tick = (now) => {
-    const dt = Math.min(0.25, (now - state.last) / 1000);
+  onFrame = (now) => {
+    if (!state.playing) return false;
+    const dt = Math.max(0, Math.min(0.25, (now - state.last) / 1000));
     state.last = now;
-    if (state.playing) {
-      state.t += dt * speedValue();
-      if (state.t >= t1) { state.t = t1; setPlaying(false); }
-      show(indexAt(state.t));
-    }
-    render();
-    requestAnimationFrame(tick);
+    state.t += dt * speedValue();
+    if (state.t >= t1) { state.t = t1; setPlaying(false); }
+    show(indexAt(state.t));
+    return state.playing;
   };
-  requestAnimationFrame(tick);
+  requestRender();
 }
 
 // ---- live ----
@@ -498,9 +520,11 @@ function startLive() {
       if (m.type === 'hello') {
         archive.data = m.config.archive;
         archive.drawnActive = null;
+        requestRender();
       } else if (m.type === 'archive') {
         archive.data = m.archive;
         archive.drawnActive = null;
+        requestRender();
       } else if (m.type === 'frame') {
         const f = m.frame, s = m.stats;
         if (received === 0) body.dataset.firstTime = String(f.t);
@@ -513,6 +537,7 @@ function startLive() {
         if (f.ref) pathAppend(refPath, f.ref.p);
         latest = { f, extra: `live: ${received} frames shown; the viewer got ${s.states} states, ` +
                              `dropped ${s.dropped} between frames, ${s.lost} lost on the bus` };
+        requestRender();
       }
     };
     ws.onopen = () => { body.dataset.connected = '1'; $('hud-error').textContent = ''; };
@@ -524,12 +549,11 @@ function startLive() {
   };
   connect();
   // Draw at display rate: only the newest frame that arrived since the last drawing.
-  const tick = () => {
+  onFrame = () => {
     if (latest) { showFrame(latest.f, latest.extra); latest = null; }
-    render();
-    requestAnimationFrame(tick);
+    return false;
   };
-  requestAnimationFrame(tick);
+  requestRender();
 }
 
 archive.data = config.archive || null;

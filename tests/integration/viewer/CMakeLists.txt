@@ -4,7 +4,11 @@
 # stream read by a Beast WebSocket client.
 if(TARGET viewer)
   add_library(browser_support STATIC browser.cpp)
-  target_link_libraries(browser_support PUBLIC test_support)
+  target_link_libraries(browser_support PUBLIC test_support viewer)
+  # Makes the figures in docs/figures/ as the tests take theirs (docs/viewer.md).
+  add_executable(viewer_screenshot viewer_screenshot.cpp)
+  target_link_libraries(viewer_screenshot PRIVATE browser_support)
+  set_target_properties(viewer_screenshot PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
 
   evoloco_add_test(viewer_browser_test SOURCES viewer_browser_test.cpp
                    LIBS viewer browser_support LABEL integration NETNS TIMEOUT 240)

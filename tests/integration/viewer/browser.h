@@ -24,6 +24,15 @@ BrowserRun dump_dom(const std::string& url, int budget_ms, const std::filesystem
 BrowserRun screenshot(const std::string& url, const std::filesystem::path& png, int budget_ms,
                       const std::filesystem::path& scratch, int width = 1280, int height = 800);
 
+/// A screenshot taken over the DevTools protocol once `ready_js` (a JavaScript expression) is
+/// true in the page, so it shows what a person sees after the page has drawn its frames
+/// (--screenshot cannot wait for a WebSocket, and under virtual time WebGL is not composited).
+/// Returns "" on success, else what went wrong.
+std::string screenshot_when(const std::string& url, const std::string& ready_js,
+                            const std::filesystem::path& png, std::chrono::milliseconds timeout,
+                            const std::filesystem::path& scratch, int width = 1280,
+                            int height = 800);
+
 /// The data-* attributes of the first <body> tag ("data-frames" -> "90"); empty when none.
 std::map<std::string, std::string> body_data(const std::string& dom);
 

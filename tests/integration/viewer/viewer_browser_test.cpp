@@ -41,20 +41,19 @@ int urdf_link_count() {
   return static_cast<int>(links.size());
 }
 
+int filled_cells(const fs::path& archive) {
+  int n = 0;
+  for (const auto& c : load_archive(archive).cells) n += c.filled ? 1 : 0;
+  return n;
+}
+
 std::vector<std::string> controller_args(const fs::path& archive) {
-  return {testing::bin_path("evoloco-controller").string(),
-          "--config",
-          testing::source_path("config/controller.ini").string(),
-          "--control.mode",
-          "lockstep",
-          "--lcm.url",
-          kUrl,
-          "--archive",
-          archive.string(),
-          "--control.stand_up_s",
-          "0.5",
-          "--control.auto_stand",
-          "true"};
+  return {testing::bin_path("evoloco-controller").string(), "--config",
+          testing::source_path("config/controller.ini").string(), "--control.mode", "lockstep",
+          "--lcm.url", kUrl, "--archive", archive.string(), "--control.stand_up_s", "0.5",
+          "--control.auto_stand", "true",
+          // This 2-core machine is shared: a starved simulator must not look like a dead one.
+          "--control.state_timeout_ms", "1000"};
 }
 
 void walk(LcmBus& bus, int cell) {
@@ -159,12 +158,12 @@ TEST_F(ViewerBrowser, ReplayOfALockstepRunReportsWhatTheLogHolds) {
   EXPECT_NEAR(std::stod(data.at("data-last-time")), last, 1e-6);
   EXPECT_NEAR(std::stod(data.at("data-last-time")) - std::stod(data.at("data-first-time")),
               (expected_frames - 1) / rate, 2 / rate);
-  EXPECT_EQ(std::stoi(data.at("data-cells")), 180);  // the fixture's archive fills every cell
+  EXPECT_EQ(std::stoi(data.at("data-cells")), filled_cells(archive));
 
   const fs::path png = testing::figures_dir() / "viewer-replay.png";
-  const auto shot =
-      testing::screenshot("file://" + page.string() + "?t=2.2", png, 3000, dir.path());
-  EXPECT_EQ(shot.status, 0) << shot.output.substr(0, 2000);
+  EXPECT_EQ(testing::screenshot_when("file://" + page.string() + "?t=2.2",
+                                     "document.body.dataset.ready === '1'", png, 60s, dir.path()),
+            "");
   EXPECT_TRUE(fs::exists(png) && fs::file_size(png) > 10000) << png;
   std::printf("replay screenshot: %s\n", png.c_str());
 }
@@ -208,13 +207,16 @@ TEST_F(ViewerBrowser, LivePageShowsARunningLockstepStack) {
   EXPECT_EQ(std::stoi(data.at("data-links")), urdf_link_count());
   EXPECT_GT(std::stoi(data.at("data-frames")), 0) << "no frame arrived";
   EXPECT_GT(std::stod(data.at("data-last-time")), 0.0);
-  EXPECT_EQ(std::stoi(data.at("data-cells")), 180);
+  EXPECT_EQ(std::stoi(data.at("data-cells")), filled_cells(archive));
   // The viewer received the robot's states and dropped the ones between frames.
   EXPECT_GT(std::stoll(data.at("data-bus-states")), std::stoll(data.at("data-frames")));
 
   const fs::path png = testing::figures_dir() / "viewer-live.png";
-  const auto shot = testing::screenshot(url, png, 4000, dir.path());
-  EXPECT_EQ(shot.status, 0) << shot.output.substr(0, 2000);
+  EXPECT_EQ(
+      testing::screenshot_when(
+          url, "document.body.dataset.ready === '1' && Number(document.body.dataset.frames) > 20",
+          png, 60s, dir.path()),
+      "");
   EXPECT_TRUE(fs::exists(png) && fs::file_size(png) > 10000) << png;
   std::printf("live screenshot: %s\n", png.c_str());
   EXPECT_EQ(viewer.stop(), 0) << read_text(dir.path() / "viewer.txt");

@@ -4,7 +4,9 @@
 // states in between dropped and counted.
 #include <gtest/gtest.h>
 #include <evoloco/robot_state_t.hpp>
+#include <nlohmann/json.hpp>
 
+#include <array>
 #include <cmath>
 #include <map>
 #include <mutex>
@@ -61,11 +63,12 @@ TEST(ViewerLive, FramesAreTheRobotsStatesAtTheDisplayRate) {
                         testing::source_path("config/simulator.ini").string(), "--sim.mode",
                         "lockstep", "--lcm.url", kUrl},
                        dir.path() / "simulator.txt");
-  Subprocess controller({testing::bin_path("evoloco-controller").string(), "--config",
-                         testing::source_path("config/controller.ini").string(), "--control.mode",
-                         "lockstep", "--lcm.url", kUrl, "--archive", archive.string(),
-                         "--control.stand_up_s", "0.5", "--control.auto_stand", "true"},
-                        dir.path() / "controller.txt");
+  Subprocess controller(
+      {testing::bin_path("evoloco-controller").string(), "--config",
+       testing::source_path("config/controller.ini").string(), "--control.mode", "lockstep",
+       "--lcm.url", kUrl, "--archive", archive.string(), "--control.stand_up_s", "0.5",
+       "--control.auto_stand", "true", "--control.state_timeout_ms", "1000"},
+      dir.path() / "controller.txt");
 
   testing::WsClient ws(static_cast<uint16_t>(port));
   const auto hello = ws.read(10s);
@@ -73,7 +76,9 @@ TEST(ViewerLive, FramesAreTheRobotsStatesAtTheDisplayRate) {
   const auto h = nlohmann::json::parse(*hello);
   ASSERT_EQ(h.at("type"), "hello");
   EXPECT_EQ(h.at("config").at("robot").at("links").size(), 17u);
-  EXPECT_EQ(h.at("config").at("archive").at("filled"), 180);
+  int filled = 0;
+  for (const auto& c : load_archive(archive).cells) filled += c.filled ? 1 : 0;
+  EXPECT_EQ(h.at("config").at("archive").at("filled"), filled);
 
   std::vector<nlohmann::json> frames;
   bool stood = false;
@@ -101,8 +106,9 @@ TEST(ViewerLive, FramesAreTheRobotsStatesAtTheDisplayRate) {
   for (const auto& j : frames) {
     const auto& f = j.at("frame");
     const int64_t seq = f.at("seq");
-    EXPECT_GT(seq, last_seq);
-    EXPECT_GT(f.at("t").get<double>(), last_t);
+    // Never back in time; equal when the lockstep robot re-sent an unanswered state (same seq).
+    EXPECT_GE(seq, last_seq);
+    EXPECT_GE(f.at("t").get<double>(), last_t);
     last_seq = seq;
     last_t = f.at("t");
     EXPECT_EQ(f.at("j").size(), 12u);
