@@ -13,6 +13,8 @@ if(TARGET viewer)
   evoloco_add_test(viewer_browser_test SOURCES viewer_browser_test.cpp
                    LIBS viewer browser_support LABEL integration NETNS TIMEOUT 240)
   set_property(TEST viewer_browser_test APPEND PROPERTY LABELS browser)
+  # Without chromium the tests call GTEST_SKIP with a message: ctest reports them as skipped.
+  set_property(TEST viewer_browser_test PROPERTY SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
   set_property(TEST viewer_browser_test APPEND PROPERTY ENVIRONMENT
                "EVOLOCO_FIGURES_DIR=${CMAKE_BINARY_DIR}/figures")
   add_dependencies(viewer_browser_test evoloco-simulator evoloco-controller evoloco-logger
