@@ -70,6 +70,8 @@ class Controller {
 
   // One control tick at controller time now_s with the newest state.
   const joint_command_t& tick(const robot_state_t& state);
+  // The last command again with a new seq (lockstep: the robot re-sent the state it answers).
+  const joint_command_t& resend();
   // The loop saw no fresh state for too long: damping and a latched fault.
   const joint_command_t& tick_stale(const std::string& why);
 
@@ -111,9 +113,9 @@ class Controller {
   std::unique_ptr<SrbdWorld> world_;
   std::unique_ptr<SrbdReference> reference_;
 
-  joint_command_t command_;
-  srbd_reference_t reference_msg_;
-  controller_status_t status_;
+  joint_command_t command_{};  // {}: LCM types do not initialise their fields
+  srbd_reference_t reference_msg_{};
+  controller_status_t status_{};
   int64_t command_seq_ = 0;
   double mode_time_s_ = 0;            // time in the current mode
   std::optional<int> pending_walk_;   // walk requested while stopping/standing up

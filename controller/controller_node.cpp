@@ -1,6 +1,7 @@
 #include "controller/controller_node.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <sstream>
 
@@ -11,30 +12,71 @@ namespace evoloco {
 
 namespace {
 constexpr size_t kWindow = 1000;  // ticks per timing window
-}
+// Lockstep: a state up to this many seqs older than the last one answered is a late duplicate;
+// further back is a robot that started again.
+constexpr int64_t kLateWindow = 100;
+}  // namespace
 
 ControllerNode::ControllerNode(Controller& controller, LcmBus& bus,
                                const ControllerNodeOptions& options)
     : controller_(controller), bus_(bus), options_(options) {
-  buffer_.resize(1 << 16);
   period_us_.assign(kWindow, 0);
   compute_us_.assign(kWindow, 0);
-  subs_.push_back(
-      bus_.subscribe_raw("ROBOT_STATE", [this](const lcm::ReceiveBuffer& rb) { on_state(rb); }));
-  subs_.back().set_queue_capacity(5);  // only the newest state matters
+  subs_.push_back(bus_.subscribe<robot_state_t>(
+      "ROBOT_STATE", [this](const robot_state_t& m, int64_t) { on_state(m); }));
+  // Only the newest state matters, but every datagram must be seen to be counted: the tick
+  // drains the queue.
+  subs_.back().set_queue_capacity(200);
   subs_.push_back(bus_.subscribe<policy_select_t>(
       "POLICY_SELECT", [this](const policy_select_t& m, int64_t) { on_select(m); }));
+  subs_.back().set_queue_capacity(200);  // a hostile burst is counted, not lost in LCM's queue
   subs_.push_back(bus_.subscribe_raw("EVOLOCO_ARCHIVE",
                                      [this](const lcm::ReceiveBuffer& rb) { on_archive(rb); }));
   subs_.back().set_queue_capacity(2);
 }
 
-void ControllerNode::on_state(const lcm::ReceiveBuffer& rb) {
-  if (state_.decode(rb.data, 0, rb.data_size) < 0) {
-    std::fprintf(stderr, "evoloco-controller: undecodable ROBOT_STATE (%u bytes) dropped\n",
-                 rb.data_size);
+namespace {
+bool finite_values(const robot_state_t& s) {
+  for (const auto* v : {&s.q, &s.qd, &s.tau}) {
+    for (const double x : *v) {
+      if (!std::isfinite(x)) return false;
+    }
+  }
+  for (const double* a : {s.base_pos_world, s.base_linvel_world, s.base_angvel_body}) {
+    for (int i = 0; i < 3; ++i) {
+      if (!std::isfinite(a[i])) return false;
+    }
+  }
+  for (const double x : s.base_quat_world) {
+    if (!std::isfinite(x)) return false;
+  }
+  return true;
+}
+// States behind the newest one in a row after which the robot is taken to have restarted.
+constexpr int kRestartAfterStatesBehind = 50;
+}  // namespace
+
+void ControllerNode::on_state(const robot_state_t& msg) {
+  if (!finite_values(msg)) {
+    ++states_nonfinite_;
     return;
   }
+  // A state older than the newest is a replay or a reordered datagram; a re-sent one (same seq,
+  // lockstep) is answered again. A robot that restarted counts from 0: after a run of older
+  // states and no newer one, follow it.
+  if (have_state_ && msg.seq < state_.seq) {
+    if (++states_behind_ < kRestartAfterStatesBehind) {
+      ++states_out_of_order_;
+      return;
+    }
+    std::fprintf(stderr,
+                 "evoloco-controller: robot state seq went back from %lld to %lld for %d "
+                 "states: the robot restarted, following it\n",
+                 static_cast<long long>(state_.seq), static_cast<long long>(msg.seq),
+                 kRestartAfterStatesBehind);
+  }
+  states_behind_ = 0;
+  state_ = msg;  // same sizes every time: the vectors keep their storage
   have_state_ = fresh_state_ = true;
   state_recv_ns_ = monotonic_ns();
   if (first_state_ns_ < 0) first_state_ns_ = state_recv_ns_;
@@ -61,10 +103,7 @@ void ControllerNode::on_archive(const lcm::ReceiveBuffer& rb) {
 
 template <class Msg>
 void ControllerNode::publish(const char* channel, const Msg& msg) {
-  const int size = msg.getEncodedSize();
-  if (static_cast<size_t>(size) > buffer_.size()) buffer_.resize(size);  // first big one only
-  msg.encode(buffer_.data(), 0, size);
-  bus_.publish_raw(channel, buffer_.data(), size);
+  bus_.publish(channel, msg);  // signs ROBOT_COMMAND when the bus has a key
 }
 
 void ControllerNode::record_timing(int64_t period_ns, int64_t compute_ns) {
@@ -101,11 +140,27 @@ void ControllerNode::publish_status(int64_t now_us) {
   s.ticks = ticks_;
   s.overruns = overruns_;
   s.state_age_ms = state_age_ms_;
+  s.dropped_undecodable = bus_.decode_errors();
+  s.dropped_auth = bus_.auth_errors();
+  s.dropped_invalid = states_nonfinite_ + states_out_of_order_;
+  s.drop_text = drop_text();
   publish("CONTROLLER_STATUS", s);
 }
 
+std::string ControllerNode::drop_text() const {
+  std::string text = bus_.drop_text();
+  if (states_nonfinite_ || states_out_of_order_) {
+    if (!text.empty()) text += "; ";
+    text += "ROBOT_STATE (decoded) nonfinite " + std::to_string(states_nonfinite_) +
+            ", behind the newest " + std::to_string(states_out_of_order_);
+  }
+  return text;
+}
+
 int ControllerNode::run(const volatile std::sig_atomic_t& stop) {
-  const int64_t timeout_ns = static_cast<int64_t>(options_.state_timeout_s * 1e9);
+  const bool lockstep = options_.mode == ControllerNodeOptions::Mode::kLockstep;
+  const int64_t timeout_ns = static_cast<int64_t>(
+      (lockstep ? options_.lockstep_state_timeout_s : options_.state_timeout_s) * 1e9);
   const int64_t status_ns = static_cast<int64_t>(1e9 / options_.status_rate_hz);
   const int64_t start_ns = monotonic_ns();
   int64_t last_tick_ns = start_ns;
@@ -115,12 +170,26 @@ int ControllerNode::run(const volatile std::sig_atomic_t& stop) {
     const int64_t now0 = monotonic_ns();
     if (options_.duration_s > 0 && now0 - start_ns > options_.duration_s * 1e9) break;
     bool tick_now = false;
-    if (options_.mode == ControllerNodeOptions::Mode::kLockstep) {
+    if (lockstep) {
       // Wait for a state; the timeout keeps status and stale detection alive.
-      bus_.handle_timeout_ms(static_cast<int>(std::max<int64_t>(1, timeout_ns / 1'000'000)));
+      bus_.handle_timeout_ms(static_cast<int>(std::clamp<int64_t>(timeout_ns / 1'000'000, 1, 100)));
       while (bus_.handle_timeout_ms(0) > 0) {
       }
       tick_now = fresh_state_;
+      if (fresh_state_ && answered_seq_ >= 0 && state_.seq <= answered_seq_ &&
+          state_.seq > answered_seq_ - kLateWindow) {
+        // The robot re-sent a state it has no answer to (ours was lost): the same answer again.
+        // An older one is a late duplicate: nothing to answer.
+        if (state_.seq == answered_seq_) {
+          controller_.resend();
+          publish_command();
+          ++lockstep_resends_;
+        } else {
+          ++lockstep_late_;
+        }
+        last_state_ns = state_recv_ns_;
+        fresh_state_ = tick_now = false;
+      }
       // Stale only once a robot has spoken: start-up order of the processes does not matter.
       if (!tick_now && have_state_ && monotonic_ns() - last_state_ns > timeout_ns) {
         controller_.tick_stale("no robot state for " +
@@ -145,6 +214,7 @@ int ControllerNode::run(const volatile std::sig_atomic_t& stop) {
       } else {
         controller_.tick(state_);
         publish_command();
+        answered_seq_ = state_.seq;
       }
       fresh_state_ = false;
       const int64_t t1 = monotonic_ns();

@@ -28,13 +28,20 @@ SimNode::SimNode(Simulator& sim, LcmBus& bus, const NodeOptions& options)
     : sim_(sim), bus_(bus), options_(options) {
   command_sub_ = bus_.subscribe<joint_command_t>(
       "ROBOT_COMMAND", [this](const joint_command_t& msg, int64_t) { on_command(msg); });
-  command_sub_.set_queue_capacity(100);
+  command_sub_.set_queue_capacity(200);  // counted, not lost in LCM's queue, under a burst
   control_sub_ = bus_.subscribe<sim_control_t>(
       "SIM_CONTROL", [this](const sim_control_t& msg, int64_t) { on_control(msg); });
+  control_sub_.set_queue_capacity(100);  // a burst of hostile datagrams is counted, not lost
 }
 
 void SimNode::on_command(const joint_command_t& cmd) {
   ++commands_;
+  if (options_.mode == NodeOptions::Mode::kLockstep && cmd.state_seq != awaited_seq_) {
+    // A late or duplicated answer to a state already stepped past: applying it would replace
+    // the answer to the awaited state and make the run depend on the network.
+    ++late_answers_;
+    return;
+  }
   const CommandVerdict v = options_.mode == NodeOptions::Mode::kRealTime
                                ? sim_.set_command(cmd, monotonic_ns() / 1000)
                                : sim_.set_command(cmd);
@@ -42,7 +49,22 @@ void SimNode::on_command(const joint_command_t& cmd) {
   if (cmd.state_seq == awaited_seq_) answered_ = true;
 }
 
+namespace {
+bool finite_control(const sim_control_t& m) {
+  bool ok = std::isfinite(m.push_duration_s);
+  for (const double x : m.push_force_world) ok = ok && std::isfinite(x);
+  for (const double x : m.base_pos_world) ok = ok && std::isfinite(x);
+  for (const double x : m.base_quat_world) ok = ok && std::isfinite(x);
+  for (const double x : m.q) ok = ok && std::isfinite(x);
+  return ok;
+}
+}  // namespace
+
 void SimNode::on_control(const sim_control_t& msg) {
+  if (!finite_control(msg)) {
+    ++controls_nonfinite_;
+    return;
+  }
   switch (msg.command) {
     case sim_control_t::COMMAND_RESET: {
       const int n = sim_.robot().num_joints();
@@ -90,6 +112,19 @@ void SimNode::on_control(const sim_control_t& msg) {
 
 void SimNode::publish_state() {
   robot_state_t& s = sim_.mutable_state();
+  // Commands dropped before they reached the simulator: by the decode path and by the
+  // authentication checks on the bus.
+  const ChannelCounts c = bus_.counts("ROBOT_COMMAND");
+  s.rejected_undecodable = static_cast<int32_t>(c.decode.dropped());
+  s.rejected_unauthenticated = static_cast<int32_t>(c.unauthenticated);
+  s.rejected_bad_mac = static_cast<int32_t>(c.bad_mac);
+  s.rejected_replayed = static_cast<int32_t>(c.replayed);
+  if (c.dropped() > reported_drops_) {
+    reported_drops_ = c.dropped();
+    s.reject_text = bus_.last_auth_refusal().empty() || c.auth_dropped() == 0
+                        ? "ROBOT_COMMAND dropped undecoded: " + c.decode.text()
+                        : bus_.last_auth_refusal();
+  }
   if (paused_) {
     s.flags |= robot_state_t::FLAG_PAUSED;
   } else {
@@ -130,7 +165,7 @@ void SimNode::report(const char* when) const {
                "%s: %s: %s mode, %lld steps, sim %.3f s in wall %.3f s, real-time factor %.3f, "
                "late steps %lld (max %.3f ms late), skipped periods %lld; commands %lld "
                "(%lld accepted; rejected stale %d, out of order %d, non-finite %d, size %d, "
-               "gains %d); watchdog %s%s\n",
+               "gains %d); watchdog %s%s%s\n",
                kProgram, when,
                options_.mode == NodeOptions::Mode::kRealTime ? "real-time" : "lockstep",
                static_cast<long long>(steps_), sim_s, wall_s, wall_s > 0 ? sim_s / wall_s : 0.0,
@@ -138,7 +173,19 @@ void SimNode::report(const char* when) const {
                static_cast<long long>(skipped_periods_), static_cast<long long>(commands_),
                static_cast<long long>(accepted_), s.rejected_stale, s.rejected_out_of_order,
                s.rejected_nonfinite, s.rejected_size, s.rejected_gains,
-               sim_.watchdog_tripped() ? "tripped" : "ok", sim_.fallen() ? ", FALLEN" : "");
+               sim_.watchdog_tripped() ? "tripped" : "ok", sim_.fallen() ? ", FALLEN" : "",
+               options_.mode == NodeOptions::Mode::kLockstep
+                   ? ("; lockstep: " + std::to_string(resends_) + " states re-sent, " +
+                      std::to_string(late_answers_) + " late answers ignored")
+                         .c_str()
+                   : "");
+  std::string drops = bus_.drop_text();
+  if (controls_nonfinite_ > 0) {
+    drops += (drops.empty() ? "" : "; ") + std::string("SIM_CONTROL (decoded) nonfinite ") +
+             std::to_string(controls_nonfinite_);
+  }
+  std::fprintf(stderr, "%s: %s: messages dropped before the simulator saw them: %s\n", kProgram,
+               when, drops.empty() ? "none" : drops.c_str());
 }
 
 int SimNode::run(const volatile std::sig_atomic_t& stop) {
@@ -237,6 +284,7 @@ int SimNode::run_lockstep(const volatile std::sig_atomic_t& stop) {
     if (now - sent_at >= resend_ns) {
       publish_state();  // re-send: a late subscriber or a lost datagram
       sent_at = now;
+      ++resends_;
     }
   }
   return 0;
