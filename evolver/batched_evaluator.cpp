@@ -45,6 +45,23 @@ struct alignas(64) Lanes {
 };
 static_assert(sizeof(Lanes) % sizeof(VF) == 0);
 
+// Per lane, what a perturbed episode of an ensemble ([robust], K > 1) changes: the model error,
+// the push, the input noise and delay (core/srbd/perturbation.h).
+constexpr int kMaxMeasured = 10 + 3 * kMaxFeet;  // network inputs measured from the state
+struct alignas(64) RobustLanes {
+  VF inv_mass, weight;      // 1/m', m' g
+  VF i_scale, inv_i_scale;  // of the inertia
+  VF mu;
+  VF half[3];                          // m, foot box
+  VF com_x, com_y;                     // m, COM offset, body axes
+  VF push_x, push_y;                   // N, world
+  VI push_begin, push_end;             // steps
+  VF sd_pos, sd_vel, sd_ang, sd_rate;  // input noise standard deviations
+  VI noise_key, delay;
+  VF hist[RobustOptions::kMaxDelay + 1][kMaxMeasured];  // measured inputs, newest first
+};
+static_assert(sizeof(RobustLanes) % sizeof(VF) == 0);
+
 struct alignas(64) Slot {
   VF v;
 };
@@ -67,19 +84,91 @@ struct BatchedKernel {
   int P = 0;
   float f0, residual, ft_scale, att_kp, att_kd, yaw_kd, h_kp, h_kd;
   bool attitude, vertical, yaw_damper;
+  // Legs (model.legs = urdf): per leg, LegGeometry in float.
+  bool legs = false;
+  struct Leg {
+    float hip[3], hfe_x, hfe_z, thigh_x, thigh_z, shank_x, shank_z, lateral, radius;
+    float len2, inv_2c, cpsi, spsi, knee_sign, q_lo[3], q_hi[3], tau_max[3];
+  } leg[kMaxFeet];
+  // The leg of stance foot i at s_t (solve_leg in float): contact point rel. HAA (body axes),
+  // the HAA rotation and the knee. Returns the lanes whose leg reaches the foot within limits.
+  struct LegState {
+    VF c1, s1, cx, cy, cz, knee_x, knee_z;
+  };
+  VI leg_solve(const Lanes& s, int i, LegState& ls) const {
+    const Leg& g = leg[i];
+    const VF* R = s.R;
+    const VF dx = s.foot_x[i] - s.px, dy = s.foot_y[i] - s.py, dz = -s.pz;
+    // contact rel. the COM, body axes, then rel. HAA; the centre is `radius` up along world z.
+    ls.cx = R[0] * dx + R[3] * dy + R[6] * dz - g.hip[0];
+    ls.cy = R[1] * dx + R[4] * dy + R[7] * dz - g.hip[1];
+    ls.cz = R[2] * dx + R[5] * dy + R[8] * dz - g.hip[2];
+    const VF ex = ls.cx + g.radius * R[6], ey = ls.cy + g.radius * R[7],
+             ez = ls.cz + g.radius * R[8];
+    const VF rho2 = ey * ey + ez * ez;
+    const VI ok_rho = rho2 > g.lateral * g.lateral;
+    const VF inv_rho = 1.0f / simd::vsqrt(select(ok_rho, rho2, splat(1.0f)));
+    const VF cb = g.lateral * inv_rho, sb = simd::vsqrt(vmax(1.0f - cb * cb, VF{}));
+    const VF cp = ey * inv_rho, sp = ez * inv_rho;
+    ls.c1 = cp * cb - sp * sb;
+    ls.s1 = sp * cb + cp * sb;
+    const VF zh = -ls.s1 * ey + ls.c1 * ez;
+    const VF hx = ex - g.hfe_x, hz = zh - g.hfe_z;
+    const VF h2 = hx * hx + hz * hz;
+    const VF kappa = (h2 - g.len2) * g.inv_2c;
+    const VI ok_knee = simd::vabs(kappa) <= 1.0f;
+    const VF sd = g.knee_sign * simd::vsqrt(vmax(1.0f - kappa * kappa, VF{}));
+    const VF c3 = g.cpsi * kappa - g.spsi * sd, s3 = g.spsi * kappa + g.cpsi * sd;
+    const VF vx = g.thigh_x + c3 * g.shank_x + s3 * g.shank_z;
+    const VF vz = g.thigh_z - s3 * g.shank_x + c3 * g.shank_z;
+    const VF c2n = vx * hx + vz * hz, s2n = vz * hx - vx * hz;
+    const VF inv_h2 = 1.0f / vmax(h2, splat(1e-12f));
+    const VF c2 = c2n * inv_h2, s2 = s2n * inv_h2;
+    ls.knee_x = g.hfe_x + c2 * g.thigh_x + s2 * g.thigh_z;
+    ls.knee_z = g.hfe_z - s2 * g.thigh_x + c2 * g.thigh_z;
+    const VF q1 = simd::vatan2(ls.s1, ls.c1), q2 = simd::vatan2(s2n, c2n),
+             q3 = simd::vatan2(s3, c3);
+    return ok_rho & ok_knee & (q1 >= g.q_lo[0]) & (q1 <= g.q_hi[0]) & (q2 >= g.q_lo[1]) &
+           (q2 <= g.q_hi[1]) & (q3 >= g.q_lo[2]) & (q3 <= g.q_hi[2]);
+  }
+  // The factor that brings the joint torques J^T f of force f (world) within the limits.
+  VF leg_torque_scale(const Lanes& s, int i, const LegState& ls, VF fx, VF fy, VF fz) const {
+    const Leg& g = leg[i];
+    const VF* R = s.R;
+    const VF bx = R[0] * fx + R[3] * fy + R[6] * fz;  // body axes
+    const VF by = R[1] * fx + R[4] * fy + R[7] * fz;
+    const VF bz = R[2] * fx + R[5] * fy + R[8] * fz;
+    const VF cy = ls.c1 * ls.cy + ls.s1 * ls.cz, cz = -ls.s1 * ls.cy + ls.c1 * ls.cz;  // HAA frame
+    const VF fy_h = ls.c1 * by + ls.s1 * bz, fz_h = -ls.s1 * by + ls.c1 * bz;
+    const VF t1 = cy * fz_h - cz * fy_h;
+    const VF t2 = (cz - g.hfe_z) * bx - (ls.cx - g.hfe_x) * fz_h;
+    const VF t3 = (cz - ls.knee_z) * bx - (ls.cx - ls.knee_x) * fz_h;
+    VF k = splat(1.0f);
+    const VF t[3] = {simd::vabs(t1), simd::vabs(t2), simd::vabs(t3)};
+    for (int j = 0; j < 3; ++j) {
+      const VI over = t[j] > g.tau_max[j];
+      k = select(over, vmin(k, g.tau_max[j] / select(over, t[j], splat(1.0f))), k);
+    }
+    return k;
+  }
   // Episode.
   EpisodeRules rules;
   FitnessWeights weights;
   int num_cells = 0;
   Lanes init;  // every lane at model.initial_state(), derived, zero sums
+  // Ensemble ([robust]).
+  RobustOptions robust;
+  int max_delay = 0;  // robust.delay.hi
+  bool noise = false;
 
   // kFeet, kHidden: the shape as compile-time constants (0: read n and shape at run time).
-  template <int kFeet = 0>
-  void derive(Lanes& s) const;
+  // kRobust: lanes run perturbed episodes with the per-lane values of `rl`.
+  template <int kFeet = 0, bool kRobust = false>
+  void derive(Lanes& s, const RobustLanes* rl) const;
   // One policy step of every lane, then the accounting; returns the lanes whose episode ended
   // (bits) and sets their `invalid` / `terminated` masks.
-  template <int kFeet = 0, int kHidden = 0>
-  uint32_t step(Lanes& s, const Slot* w, VI& invalid, VI& terminated) const;
+  template <int kFeet = 0, int kHidden = 0, bool kRobust = false>
+  uint32_t step(Lanes& s, RobustLanes* rl, const Slot* w, VI& invalid, VI& terminated) const;
 };
 
 namespace {
@@ -94,9 +183,11 @@ void set_lane(VF& v, int l, float x) {
 
 }  // namespace
 
-template <int kFeet>
-void BatchedKernel::derive(Lanes& s) const {
+template <int kFeet, bool kRobust>
+void BatchedKernel::derive(Lanes& s, const RobustLanes* rl) const {
   const int n = kFeet ? kFeet : this->n;
+  VF hx = splat(half[0]), hy = splat(half[1]), hz = splat(half[2]);
+  if constexpr (kRobust) hx = rl->half[0], hy = rl->half[1], hz = rl->half[2];
   const VF* R = s.R;
   s.ea = simd::vatan2(-R[5], R[8]);
   s.eb = simd::vasin(vmax(vmin(R[2], splat(1.0f)), splat(-1.0f)));
@@ -111,13 +202,14 @@ void BatchedKernel::derive(Lanes& s) const {
     s.off_x[i] = R[0] * dx + R[3] * dy + R[6] * dz - nom[i][0];
     s.off_y[i] = R[1] * dx + R[4] * dy + R[7] * dz - nom[i][1];
     s.off_z[i] = R[2] * dx + R[5] * dy + R[8] * dz - nom[i][2];
-    s.outside[i] = (simd::vabs(s.off_x[i]) > half[0]) | (simd::vabs(s.off_y[i]) > half[1]) |
-                   (simd::vabs(s.off_z[i]) > half[2]);
+    s.outside[i] = (simd::vabs(s.off_x[i]) > hx) | (simd::vabs(s.off_y[i]) > hy) |
+                   (simd::vabs(s.off_z[i]) > hz);
   }
 }
 
-template <int kFeet, int kHidden>
-uint32_t BatchedKernel::step(Lanes& s, const Slot* w, VI& invalid, VI& terminated) const {
+template <int kFeet, int kHidden, bool kRobust>
+uint32_t BatchedKernel::step(Lanes& s, RobustLanes* rl, const Slot* w, VI& invalid,
+                             VI& terminated) const {
   const int n = kFeet ? kFeet : this->n;
   // --- 1. network input from s_t (PolicyRunner::inputs) and the network (policy_forward).
   const int NI = kFeet ? 10 + 4 * kFeet : shape.num_inputs;
@@ -134,6 +226,34 @@ uint32_t BatchedKernel::step(Lanes& s, const Slot* w, VI& invalid, VI& terminate
     in[11 + 3 * i] = s.off_y[i];
     in[12 + 3 * i] = s.off_z[i];
     in[10 + 3 * n + i] = simd::to_float(s.phase[i]) * inv_T;
+  }
+  if constexpr (kRobust) {
+    const int M = 10 + 3 * n;  // measured inputs (the phases are the controller's clock)
+    if (noise) {
+      const simd::VU key = reinterpret_cast<simd::VU>(rl->noise_key);
+      const simd::VU stepu = reinterpret_cast<simd::VU>(s.steps) * 0x9E3779B1u;
+      for (int j = 0; j < M; ++j) {
+        const VF sd = j == 0   ? rl->sd_pos
+                      : j < 4  ? rl->sd_vel
+                      : j < 7  ? rl->sd_ang
+                      : j < 10 ? rl->sd_rate
+                               : rl->sd_pos;
+        in[j] += sd * simd::noise_unit(
+                          simd::noise_hash(key ^ stepu ^ (static_cast<uint32_t>(j) * 0x85EBCA77u)));
+      }
+    }
+    if (max_delay > 0) {
+      const VI fresh = s.steps == 0;  // the first step fills the history
+      for (int j = 0; j < M; ++j) {
+        for (int k = max_delay; k > 0; --k) {
+          rl->hist[k][j] = select(fresh, in[j], rl->hist[k - 1][j]);
+        }
+        rl->hist[0][j] = in[j];
+        VF v = in[j];
+        for (int k = 1; k <= max_delay; ++k) v = select(rl->delay == k, rl->hist[k][j], v);
+        in[j] = v;
+      }
+    }
   }
   in[NI] = VF{};  // padding for the pairwise loop
   const Slot* w1 = w;
@@ -225,6 +345,18 @@ uint32_t BatchedKernel::step(Lanes& s, const Slot* w, VI& invalid, VI& terminate
   // --- 3. the model step (SrbdModel::step): forces, wrench, Newton-Euler, integration.
   VF F_x = VF{}, F_y = VF{}, F_z = splat(-mass * gravity);
   VF T_x = VF{}, T_y = VF{}, T_z = VF{};
+  VF lever_x = VF{}, lever_y = VF{}, lever_z = VF{};  // R c: the COM offset in the world
+  VF mu_l = splat(mu);
+  if constexpr (kRobust) {
+    F_z = -rl->weight;
+    const VI pushed = (s.steps >= rl->push_begin) & (s.steps < rl->push_end);
+    F_x = select(pushed, rl->push_x, VF{});
+    F_y = select(pushed, rl->push_y, VF{});
+    lever_x = R[0] * rl->com_x + R[1] * rl->com_y;
+    lever_y = R[3] * rl->com_x + R[4] * rl->com_y;
+    lever_z = R[6] * rl->com_x + R[7] * rl->com_y;
+    mu_l = rl->mu;
+  }
   for (int i = 0; i < n; ++i) {
     const VF fz_net = f0 * (1.0f + residual * out[3 * i + 2]);
     const VF fxh = ft_scale * fz_net * out[3 * i + 0];
@@ -236,39 +368,70 @@ uint32_t BatchedKernel::step(Lanes& s, const Slot* w, VI& invalid, VI& terminate
     wx = select(sm, wx + tx_share + yaw_x * ry[i], wx);
     wy = select(sm, wy + ty_share + yaw_y * rx[i], wy);
     wz = select(sm, wz + dfz + dfz_att[i], wz);
-    // project_force, only for stance feet inside their box.
-    const VI active = unload ? (sm & ~s.outside[i]) : sm;
-    const VF fz = select(active, vmax(vmin(wz, splat(fn_max)), splat(fn_min)), VF{});
-    const VF ft = mu * fz;
-    const VF fx = vmax(vmin(wx, ft), -ft);  // 0 where inactive (ft = 0)
-    const VF fy = vmax(vmin(wy, ft), -ft);
+    // project_force, only for stance feet inside their box (and their leg's reach).
+    VI active = unload ? (sm & ~s.outside[i]) : sm;
+    LegState ls;
+    if (legs) active &= leg_solve(s, i, ls);
+    VF fz = select(active, vmax(vmin(wz, splat(fn_max)), splat(fn_min)), VF{});
+    VF ft;
+    if constexpr (kRobust) {
+      ft = mu_l * fz;
+    } else {
+      ft = mu * fz;
+    }
+    VF fx = vmax(vmin(wx, ft), -ft);  // 0 where inactive (ft = 0)
+    VF fy = vmax(vmin(wy, ft), -ft);
+    if (legs) {
+      const VF k = leg_torque_scale(s, i, ls, fx, fy, fz);
+      fx *= k, fy *= k, fz *= k;
+    }
     F_x += fx;
     F_y += fy;
     F_z += fz;
-    // r x f with r = (rx, ry, -z)
-    T_x += ry[i] * fz + s.pz * fy;
-    T_y += -s.pz * fx - rx[i] * fz;
-    T_z += rx[i] * fy - ry[i] * fx;
+    if constexpr (kRobust) {  // r x f with r = (rx, ry, -z) - R c
+      const VF ax = rx[i] - lever_x, ay = ry[i] - lever_y, az = -s.pz - lever_z;
+      T_x += ay * fz - az * fy;
+      T_y += az * fx - ax * fz;
+      T_z += ax * fy - ay * fx;
+    } else {
+      // r x f with r = (rx, ry, -z)
+      T_x += ry[i] * fz + s.pz * fy;
+      T_y += -s.pz * fx - rx[i] * fz;
+      T_z += rx[i] * fy - ry[i] * fx;
+    }
   }
   // omega_dot = I^-1 (R^T tau - w x I w)
   const VF tb_x = R[0] * T_x + R[3] * T_y + R[6] * T_z;
   const VF tb_y = R[1] * T_x + R[4] * T_y + R[7] * T_z;
   const VF tb_z = R[2] * T_x + R[5] * T_y + R[8] * T_z;
-  const VF Iw_x = I[0] * s.wx + I[1] * s.wy + I[2] * s.wz;
-  const VF Iw_y = I[3] * s.wx + I[4] * s.wy + I[5] * s.wz;
-  const VF Iw_z = I[6] * s.wx + I[7] * s.wy + I[8] * s.wz;
+  VF Iw_x = I[0] * s.wx + I[1] * s.wy + I[2] * s.wz;
+  VF Iw_y = I[3] * s.wx + I[4] * s.wy + I[5] * s.wz;
+  VF Iw_z = I[6] * s.wx + I[7] * s.wy + I[8] * s.wz;
+  if constexpr (kRobust) Iw_x *= rl->i_scale, Iw_y *= rl->i_scale, Iw_z *= rl->i_scale;
   const VF e_x = tb_x - (s.wy * Iw_z - s.wz * Iw_y);
   const VF e_y = tb_y - (s.wz * Iw_x - s.wx * Iw_z);
   const VF e_z = tb_z - (s.wx * Iw_y - s.wy * Iw_x);
-  s.vx += (F_x * inv_mass) * dt;
-  s.vy += (F_y * inv_mass) * dt;
-  s.vz += (F_z * inv_mass) * dt;
+  if constexpr (kRobust) {
+    s.vx += (F_x * rl->inv_mass) * dt;
+    s.vy += (F_y * rl->inv_mass) * dt;
+    s.vz += (F_z * rl->inv_mass) * dt;
+  } else {
+    s.vx += (F_x * inv_mass) * dt;
+    s.vy += (F_y * inv_mass) * dt;
+    s.vz += (F_z * inv_mass) * dt;
+  }
   s.px += s.vx * dt;
   s.py += s.vy * dt;
   s.pz += s.vz * dt;
-  s.wx += (I_inv[0] * e_x + I_inv[1] * e_y + I_inv[2] * e_z) * dt;
-  s.wy += (I_inv[3] * e_x + I_inv[4] * e_y + I_inv[5] * e_z) * dt;
-  s.wz += (I_inv[6] * e_x + I_inv[7] * e_y + I_inv[8] * e_z) * dt;
+  if constexpr (kRobust) {
+    s.wx += ((I_inv[0] * e_x + I_inv[1] * e_y + I_inv[2] * e_z) * rl->inv_i_scale) * dt;
+    s.wy += ((I_inv[3] * e_x + I_inv[4] * e_y + I_inv[5] * e_z) * rl->inv_i_scale) * dt;
+    s.wz += ((I_inv[6] * e_x + I_inv[7] * e_y + I_inv[8] * e_z) * rl->inv_i_scale) * dt;
+  } else {
+    s.wx += (I_inv[0] * e_x + I_inv[1] * e_y + I_inv[2] * e_z) * dt;
+    s.wy += (I_inv[3] * e_x + I_inv[4] * e_y + I_inv[5] * e_z) * dt;
+    s.wz += (I_inv[6] * e_x + I_inv[7] * e_y + I_inv[8] * e_z) * dt;
+  }
   {
     // R <- R exp([theta]x), theta = omega dt: exp = I + a K + b K^2, K^2 = theta theta^T - t2 I,
     // a = sin(t)/t, b = (1 - cos t)/t^2 by their Taylor series to t^8 (truncation below 3e-11
@@ -324,7 +487,7 @@ uint32_t BatchedKernel::step(Lanes& s, const Slot* w, VI& invalid, VI& terminate
   }
 
   // --- 4. episode rules and sums on s_{t+1} (run_episode).
-  derive<kFeet>(s);
+  derive<kFeet, kRobust>(s, rl);
   {
     VF z = VF{};  // 0 where finite, NaN otherwise
     const VF* fields[] = {&s.px, &s.py, &s.pz, &s.vx, &s.vy, &s.vz, &s.wx, &s.wy, &s.wz};
@@ -338,9 +501,11 @@ uint32_t BatchedKernel::step(Lanes& s, const Slot* w, VI& invalid, VI& terminate
   for (int i = 0; i < n; ++i) any_out |= s.outside[i] & s.stance[i];
   if (simd::lane_bits(any_out)) {
     for (int i = 0; i < n; ++i) {
-      const VF ex = vmax(simd::vabs(s.off_x[i]) - half[0], VF{});
-      const VF ey = vmax(simd::vabs(s.off_y[i]) - half[1], VF{});
-      const VF ez = vmax(simd::vabs(s.off_z[i]) - half[2], VF{});
+      VF hx = splat(half[0]), hy = splat(half[1]), hz = splat(half[2]);
+      if constexpr (kRobust) hx = rl->half[0], hy = rl->half[1], hz = rl->half[2];
+      const VF ex = vmax(simd::vabs(s.off_x[i]) - hx, VF{});
+      const VF ey = vmax(simd::vabs(s.off_y[i]) - hy, VF{});
+      const VF ez = vmax(simd::vabs(s.off_z[i]) - hz, VF{});
       box += select(s.stance[i], simd::vsqrt(ex * ex + ey * ey + ez * ez), VF{});
     }
   }
@@ -461,6 +626,34 @@ BatchedEvaluator::BatchedEvaluator(const SrbdWorld& world, int num_cells, int th
   k->rules = setup.rules;
   k->weights = setup.weights;
   k->num_cells = num_cells;
+  k->legs = p.legs.enabled;
+  for (int i = 0; k->legs && i < k->n; ++i) {
+    const LegGeometry& g = p.legs.legs[i];
+    BatchedKernel::Leg& l = k->leg[i];
+    for (int a = 0; a < 3; ++a) {
+      l.hip[a] = f(g.hip[a]);
+      l.q_lo[a] = f(g.q_lower[a]);
+      l.q_hi[a] = f(g.q_upper[a]);
+      l.tau_max[a] = f(g.torque_max[a]);
+    }
+    l.hfe_x = f(g.hfe.x());
+    l.hfe_z = f(g.hfe.z());
+    l.thigh_x = f(g.thigh.x());
+    l.thigh_z = f(g.thigh.z());
+    l.shank_x = f(g.shank.x());
+    l.shank_z = f(g.shank.z());
+    l.lateral = f(g.lateral);
+    l.radius = f(g.foot_radius);
+    l.len2 = f(g.thigh2 + g.shank2);
+    l.inv_2c = f(1.0 / (2.0 * g.knee_c));
+    l.cpsi = f(g.knee_a / g.knee_c);
+    l.spsi = f(g.knee_b / g.knee_c);
+    l.knee_sign = f(g.knee_sign);
+  }
+  k->robust = setup.robust;
+  k->max_delay = static_cast<int>(setup.robust.delay.hi);
+  k->noise = setup.robust.noise_position.hi > 0 || setup.robust.noise_velocity.hi > 0 ||
+             setup.robust.noise_angle.hi > 0 || setup.robust.noise_rate.hi > 0;
   if (k->rules.steps < 1) throw std::invalid_argument("batched evaluator: episode.steps < 1");
 
   const SrbdState s0 = model.initial_state();
@@ -487,7 +680,7 @@ BatchedEvaluator::BatchedEvaluator(const SrbdWorld& world, int num_cells, int th
     in.phase[i] = splat_i(s0.feet[i].phase % g.cycle_steps);
     in.stance[i] = splat_i(s0.feet[i].stance ? -1 : 0);
   }
-  k->derive(in);
+  k->derive(in, nullptr);
   kernel_ = std::move(k);
   pool_ = std::make_unique<WorkerPool>(threads - 1);
 }
@@ -502,30 +695,134 @@ int BatchedEvaluator::lanes() {
   return kLanes;
 }
 
+namespace {
+
+// Lane l of `to` from a double state (a perturbed episode's start).
+void set_state_lane(Lanes& to, const SrbdState& s0, int T, int l) {
+  set_lane(to.px, l, f(s0.p_world.x()));
+  set_lane(to.py, l, f(s0.p_world.y()));
+  set_lane(to.pz, l, f(s0.p_world.z()));
+  set_lane(to.vx, l, f(s0.v_world.x()));
+  set_lane(to.vy, l, f(s0.v_world.y()));
+  set_lane(to.vz, l, f(s0.v_world.z()));
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) set_lane(to.R[3 * r + c], l, f(s0.R_world_body(r, c)));
+  }
+  set_lane(to.wx, l, f(s0.omega_body.x()));
+  set_lane(to.wy, l, f(s0.omega_body.y()));
+  set_lane(to.wz, l, f(s0.omega_body.z()));
+  for (int i = 0; i < s0.num_feet; ++i) {
+    set_lane(to.foot_x[i], l, f(s0.feet[i].position_world.x()));
+    set_lane(to.foot_y[i], l, f(s0.feet[i].position_world.y()));
+    set_lane(to.next_x[i], l, f(s0.feet[i].next_foothold_world.x()));
+    set_lane(to.next_y[i], l, f(s0.feet[i].next_foothold_world.y()));
+    to.phase[i][l] = s0.feet[i].phase % T;
+    to.stance[i][l] = s0.feet[i].stance ? -1 : 0;
+  }
+}
+
+// Lane l of the perturbed episode d (nominal: the nominal model's values).
+void set_robust_lane(RobustLanes& r, const BatchedKernel& k, const SrbdModelParameters& p,
+                     const Perturbation& d, int l) {
+  const SrbdModelParameters q = perturbed_parameters(p, d);
+  set_lane(r.inv_mass, l, f(1.0 / q.mass));
+  set_lane(r.weight, l, f(q.mass * q.options.gravity));
+  set_lane(r.i_scale, l, f(d.inertia_scale));
+  set_lane(r.inv_i_scale, l, f(1.0 / d.inertia_scale));
+  set_lane(r.mu, l, f(q.options.mu));
+  for (int a = 0; a < 3; ++a) set_lane(r.half[a], l, f(q.options.box_half_extent[a]));
+  set_lane(r.com_x, l, f(q.com_offset_body.x()));
+  set_lane(r.com_y, l, f(q.com_offset_body.y()));
+  set_lane(r.push_x, l, f(d.push_world.x()));
+  set_lane(r.push_y, l, f(d.push_world.y()));
+  r.push_begin[l] = d.push_begin;
+  r.push_end[l] = d.push_end;
+  set_lane(r.sd_pos, l, f(d.noise_position));
+  set_lane(r.sd_vel, l, f(d.noise_velocity));
+  set_lane(r.sd_ang, l, f(d.noise_angle));
+  set_lane(r.sd_rate, l, f(d.noise_rate));
+  r.noise_key[l] = static_cast<int32_t>(d.noise_key);
+  r.delay[l] = d.delay;
+  (void)k;
+}
+
+}  // namespace
+
 void BatchedEvaluator::evaluate(std::span<const float> genomes, std::span<Evaluation> out) {
   const BatchedKernel& k = *kernel_;
   const size_t P = static_cast<size_t>(k.P);
   const size_t n = out.size();
   if (genomes.size() != n * P) throw std::invalid_argument("evaluator: genome batch size mismatch");
-  // Every lane takes the next genome from one counter; a genome's result depends only on the
-  // genome, so the hand-out order does not matter.
+  const int K = k.robust.episodes;
+  if (K == 1) {
+    run<false>(genomes, out, {});
+    return;
+  }
+  members_.resize(n * static_cast<size_t>(K));
+  run<true>(genomes, out, members_);
+  for (size_t g = 0; g < n; ++g) {
+    const EpisodeResult r = combine_ensemble(
+        std::span<const EpisodeResult>(members_.data() + g * K, static_cast<size_t>(K)), k.rules,
+        k.weights, k.robust.fitness);
+    out[g] = {r.valid, r.fitness, r.final_x, r.final_y, r.final_yaw, r.heading, r.cell, r.steps};
+  }
+}
+
+template <bool kRobust>
+void BatchedEvaluator::run(std::span<const float> genomes, std::span<Evaluation> out,
+                           std::span<EpisodeResult> members) {
+  const BatchedKernel& k = *kernel_;
+  const size_t P = static_cast<size_t>(k.P);
+  const size_t n = out.size();
+  const int K = kRobust ? k.robust.episodes : 1;
+  const size_t tasks = n * static_cast<size_t>(K);  // (genome, member) pairs
+  const SrbdModel& model = world_.model();
+  const double dt_s = world_.setup().model.dt_s;
+  // Every lane takes the next task from one counter; a task's result depends only on the
+  // genome and the member, so the hand-out order does not matter.
   std::atomic<size_t> next{0};
   auto work = [&] {
     FlushDenormals ftz;
     auto lanes = std::make_unique<Lanes>(k.init);
+    std::unique_ptr<RobustLanes> rl;
+    std::unique_ptr<Lanes> scratch;
+    Perturbation nominal;
+    if constexpr (kRobust) {
+      scratch = std::make_unique<Lanes>(k.init);
+      rl = std::make_unique<RobustLanes>();
+      std::memset(rl.get(), 0, sizeof(RobustLanes));
+      for (int l = 0; l < kLanes; ++l) set_robust_lane(*rl, k, model.parameters(), nominal, l);
+    }
     std::vector<Slot> w(P);
     int genome[kLanes];
+    int member[kLanes] = {};
     int active = 0;
     auto load = [&](int l) {
-      const size_t gi = next.fetch_add(1);
+      const size_t ti = next.fetch_add(1);
       copy_lane(*lanes, k.init, l);
-      if (gi < n) {
+      if (ti < tasks) {
+        const size_t gi = ti / static_cast<size_t>(K);
         genome[l] = static_cast<int>(gi);
+        member[l] = static_cast<int>(ti % static_cast<size_t>(K));
         const float* g = genomes.data() + gi * P;
         for (size_t j = 0; j < P; ++j) set_lane(w[j].v, l, g[j]);
+        if constexpr (kRobust) {
+          const Perturbation d = draw_perturbation(
+              k.robust, genome_seed(std::span<const float>(g, P), k.robust.seed), member[l], dt_s);
+          set_robust_lane(*rl, k, model.parameters(), d, l);
+          if (!d.nominal) {
+            // Derived on a copy, only lane l taken: the other lanes keep their numbers bit for
+            // bit (another instantiation of derive may round differently).
+            *scratch = *lanes;
+            set_state_lane(*scratch, perturbed_initial_state(model, d), k.T, l);
+            k.derive<0, true>(*scratch, rl.get());
+            copy_lane(*lanes, *scratch, l);
+          }
+        }
         ++active;
       } else {
         genome[l] = -1;  // idle: stands still with zero weights
+        if constexpr (kRobust) set_robust_lane(*rl, k, model.parameters(), nominal, l);
         for (size_t j = 0; j < P; ++j) set_lane(w[j].v, l, 0.0f);
       }
     };
@@ -534,26 +831,33 @@ void BatchedEvaluator::evaluate(std::span<const float> genomes, std::span<Evalua
     // margin_end only to see whether it falls; its result waits in pending.
     uint32_t in_margin = 0;
     int margin_end[kLanes] = {};
-    Evaluation pending[kLanes];
-    EpisodeSums pending_sums[kLanes];
-    const auto finish_margin = [&](int l, bool fell) {
-      Evaluation e = pending[l];
-      if (fell) {
-        EpisodeSums sums = pending_sums[l];
-        sums.fallen_steps = 1;  // as run_episode: counted once
-        e.fitness = episode_fitness(sums, e.final_x, e.final_y, k.rules.steps, k.weights);
+    EpisodeResult pending[kLanes];
+    const auto emit = [&](int l, const EpisodeResult& e) {
+      if constexpr (kRobust) {
+        members[static_cast<size_t>(genome[l]) * K + member[l]] = e;
+      } else {
+        out[static_cast<size_t>(genome[l])] = {e.valid,     e.fitness, e.final_x, e.final_y,
+                                               e.final_yaw, e.heading, e.cell,    e.steps};
       }
-      in_margin &= ~(1u << l);
-      out[static_cast<size_t>(genome[l])] = e;
       --active;
       load(l);
+    };
+    const auto finish_margin = [&](int l, bool fell) {
+      EpisodeResult e = pending[l];
+      if (fell) {
+        e.sums.fallen_steps = 1;  // as run_episode: counted once
+        e.fitness = episode_fitness(e.sums, e.final_x, e.final_y, k.rules.steps, k.weights);
+      }
+      in_margin &= ~(1u << l);
+      emit(l, e);
     };
     VI invalid, terminated;
     // ANYmal's shape (4 feet, 5 hidden) unrolled; any other shape through the general loop.
     const bool anymal = k.n == 4 && k.shape.num_hidden == 5;
     while (active > 0) {
-      uint32_t done = anymal ? k.step<4, 5>(*lanes, w.data(), invalid, terminated)
-                             : k.step(*lanes, w.data(), invalid, terminated);
+      uint32_t done = anymal
+                          ? k.step<4, 5, kRobust>(*lanes, rl.get(), w.data(), invalid, terminated)
+                          : k.step<0, 0, kRobust>(*lanes, rl.get(), w.data(), invalid, terminated);
       while (done) {
         const int l = __builtin_ctz(done);
         done &= done - 1;
@@ -566,10 +870,10 @@ void BatchedEvaluator::evaluate(std::span<const float> genomes, std::span<Evalua
           finish_margin(l, lane(invalid, l) || lane(s.s_fallen, l) > 0);
           continue;
         }
-        Evaluation e;
+        EpisodeResult e;
         e.steps = lane(s.steps, l);
         if (!lane(invalid, l)) {
-          EpisodeSums sums;
+          EpisodeSums& sums = e.sums;
           sums.steps = e.steps;
           sums.xx = lane(s.s_xx, l);
           sums.yy = lane(s.s_yy, l);
@@ -582,6 +886,7 @@ void BatchedEvaluator::evaluate(std::span<const float> genomes, std::span<Evalua
           sums.fallen_steps = lane(s.s_fallen, l);
           sums.lost_steps = lane(terminated, l) ? k.rules.steps - e.steps : 0;
           e.valid = true;
+          e.terminated = lane(terminated, l) != 0;
           e.final_x = static_cast<double>(lane(s.px, l)) - k.x0;
           e.final_y = static_cast<double>(lane(s.py, l)) - k.y0;
           e.final_yaw = std::atan2(static_cast<double>(lane(s.R[3], l)), lane(s.R[0], l));
@@ -590,15 +895,12 @@ void BatchedEvaluator::evaluate(std::span<const float> genomes, std::span<Evalua
           e.fitness = episode_fitness(sums, e.final_x, e.final_y, k.rules.steps, k.weights);
           if (k.rules.fall_margin_steps > 0 && !lane(terminated, l) && sums.fallen_steps == 0) {
             pending[l] = e;
-            pending_sums[l] = sums;
             margin_end[l] = e.steps + k.rules.fall_margin_steps;
             in_margin |= 1u << l;
             continue;
           }
         }
-        out[static_cast<size_t>(genome[l])] = e;
-        --active;
-        load(l);
+        emit(l, e);
       }
       for (uint32_t m = in_margin; m;) {
         const int l = __builtin_ctz(m);
@@ -607,7 +909,7 @@ void BatchedEvaluator::evaluate(std::span<const float> genomes, std::span<Evalua
       }
     }
   };
-  if (threads_ == 1 || n <= static_cast<size_t>(kLanes)) {
+  if (threads_ == 1 || tasks <= static_cast<size_t>(kLanes)) {
     work();
     return;
   }

@@ -8,11 +8,17 @@
 // run_episode. Results are written by index and a lane's numbers depend only on its genome,
 // so they do not depend on the thread count or on which lane ran the genome.
 //
+// With [robust] episodes K > 1, every genome is K tasks (its nominal and perturbed episodes,
+// run_perturbed_episode), the per-lane model error, push, noise and delay in RobustLanes; the
+// members are combined by combine_ensemble, as in the reference. K = 1 runs the nominal kernel
+// (compiled without the per-lane perturbation).
+//
 // It agrees with ScalarEvaluator within float rounding amplified by the chaotic dynamics
 // (docs/evolver.md, "Batched evaluator"; test batched_evaluator_test).
 #include <memory>
 #include <vector>
 
+#include "core/srbd/ensemble.h"
 #include "core/srbd/srbd_config.h"
 #include "evolver/batch_evaluator.h"
 
@@ -40,7 +46,14 @@ class BatchedEvaluator : public BatchEvaluator {
   int num_cells_;
   int threads_;
   std::unique_ptr<const BatchedKernel> kernel_;
-  std::unique_ptr<WorkerPool> pool_;  // threads - 1 workers, kept between batches
+  std::unique_ptr<WorkerPool> pool_;    // threads - 1 workers, kept between batches
+  std::vector<EpisodeResult> members_;  // K > 1: every member's result, genome-major
+
+  // kRobust: run the (genome, member) tasks of the ensemble into members; else the nominal
+  // episodes straight into out.
+  template <bool kRobust>
+  void run(std::span<const float> genomes, std::span<Evaluation> out,
+           std::span<EpisodeResult> members);
 };
 
 }  // namespace evoloco

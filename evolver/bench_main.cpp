@@ -109,7 +109,10 @@ int main(int argc, char** argv) {
         "out", po::value<std::string>()->default_value(""), "(evolver key, ignored)")(
         "evaluator", po::value<std::string>()->default_value(""),
         "(evolver key, ignored: both run)")(
-        "verify-elites", po::value<bool>()->default_value(false), "(evolver key, ignored)");
+        "verify-elites", po::value<bool>()->default_value(false), "(evolver key, ignored)")(
+        "robust-episodes", po::value<std::string>()->default_value("1 2 4 8"),
+        "ensemble sizes K to time (batched, 2 threads, whole-episode policies in generations): "
+        "genome evaluations per second for each; [robust] ranges from the config");
     add_map_elites_options(cfg.options());
     add_srbd_options(cfg.options());
     if (!cfg.parse(argc, argv)) return 0;
@@ -181,6 +184,21 @@ int main(int argc, char** argv) {
       rows.push_back(
           measure("batched", "random" + b, threads, world, num_cells, random, repeat, batch));
     }
+    // Genome evaluations per second for each ensemble size K (robust.episodes).
+    struct RobustRow {
+      int episodes;
+      Row row;
+    };
+    std::vector<RobustRow> robust_rows;
+    for (double kd : cfg.get_numbers("robust-episodes")) {
+      const int K = static_cast<int>(kd);
+      if (kd != K || K < 1 || K > 64) cfg.fail("robust-episodes", "must hold whole K in 1..64");
+      SrbdSetup sk = setup;
+      sk.robust.episodes = K;
+      const SrbdWorld wk(sk);
+      robust_rows.push_back({K, measure("batched", "whole-b" + std::to_string(batch), 2, wk,
+                                        num_cells, whole_b, repeat, batch)});
+    }
     const std::string load_after = load_text();
     const double T = setup.rules.steps;
     std::printf("load average before %s, after %s\n", load_before.c_str(), load_after.c_str());
@@ -191,6 +209,13 @@ int main(int argc, char** argv) {
                   r.evaluator.c_str(), r.set.c_str(), r.threads, static_cast<long long>(r.episodes),
                   static_cast<long long>(r.steps), r.seconds, r.steps_per_s() / 1e6,
                   r.steps_per_s() / T, r.episodes / r.seconds, r.steps_per_cpu_s() / 1e6);
+    }
+    std::printf("robust ensembles (batched, 2 threads, whole-episode policies, batch %zu%s):\n",
+                batch, setup.model.legs_from_urdf ? ", legs urdf" : "");
+    std::printf("%4s %16s %14s %12s\n", "K", "genome evals/s", "episodes/s", "steps/s");
+    for (const RobustRow& r : robust_rows) {
+      std::printf("%4d %16.0f %14.0f %11.2fM\n", r.episodes, r.row.episodes / r.row.seconds,
+                  r.episodes * r.row.episodes / r.row.seconds, r.row.steps_per_s() / 1e6);
     }
     auto find = [&](const std::string& e, const std::string& set, int threads) {
       for (const Row& r : rows) {
@@ -225,6 +250,14 @@ int main(int argc, char** argv) {
           << ", \"episodes_per_s\": " << r.episodes / r.seconds
           << ", \"cpu_seconds\": " << r.cpu_seconds
           << ", \"steps_per_cpu_s\": " << r.steps_per_cpu_s() << "}";
+      }
+      o << "\n  ],\n  \"robust\": [";
+      for (size_t i = 0; i < robust_rows.size(); ++i) {
+        const RobustRow& r = robust_rows[i];
+        o << (i ? "," : "") << "\n    {\"episodes\": " << r.episodes
+          << ", \"genome_evals_per_s\": " << r.row.episodes / r.row.seconds
+          << ", \"steps_per_s\": " << r.row.steps_per_s() << ", \"seconds\": " << r.row.seconds
+          << "}";
       }
       o << "\n  ]\n}\n";
       if (!o) throw std::runtime_error("bench: writing '" + json + "' failed");

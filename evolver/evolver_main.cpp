@@ -223,6 +223,7 @@ int main(int argc, char** argv) {
     write_cells_csv(out / "cells.csv", me);
     Summary s;
     s.gait = setup.gait.name;
+    s.robust_episodes = setup.robust.episodes;
     s.seed = ro.seed;
     s.threads = threads;
     s.counters = c;

@@ -59,6 +59,10 @@ void write_summary_json(const std::filesystem::path& path, const Summary& s) {
   std::fprintf(f, "  \"wall_s\": %.3f,\n", c.wall_s);
   std::fprintf(f, "  \"steps_per_s\": %.1f,\n", c.wall_s > 0 ? c.steps / c.wall_s : 0.0);
   std::fprintf(f, "  \"episodes_per_s\": %.1f,\n", c.wall_s > 0 ? c.evaluations / c.wall_s : 0.0);
+  // A genome evaluation is robust_episodes SRBD episodes (the ensemble of [robust]).
+  std::fprintf(f, "  \"robust_episodes\": %d,\n", s.robust_episodes);
+  std::fprintf(f, "  \"genome_evals_per_s\": %.1f,\n",
+               c.wall_s > 0 ? c.evaluations / c.wall_s : 0.0);
   std::fprintf(f, "  \"coverage\": %d,\n", s.coverage);
   std::fprintf(f, "  \"num_cells\": %d,\n", s.num_cells);
   std::fprintf(f, "  \"qd_score\": %.6f,\n", s.qd_score);

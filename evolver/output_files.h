@@ -40,7 +40,8 @@ struct Summary {
   RunCounters counters;
   int coverage = 0, num_cells = 0;
   double qd_score = 0, best_fitness = 0, best_distance = 0, median_distance = 0;
-  int cells_over_1m = 0;  // elites that ended at least 1 m from the start
+  int cells_over_1m = 0;    // elites that ended at least 1 m from the start
+  int robust_episodes = 1;  // K, SRBD episodes per genome evaluation ([robust])
   std::string archive_id;
   bool resumed = false;
 };

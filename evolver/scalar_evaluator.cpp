@@ -5,6 +5,8 @@
 #include <thread>
 #include <vector>
 
+#include "core/srbd/ensemble.h"
+
 namespace evoloco {
 
 ScalarEvaluator::ScalarEvaluator(const SrbdWorld& world, int num_cells, int threads)
@@ -13,8 +15,7 @@ ScalarEvaluator::ScalarEvaluator(const SrbdWorld& world, int num_cells, int thre
 }
 
 Evaluation ScalarEvaluator::evaluate_one(std::span<const float> params) const {
-  const SrbdSetup& s = world_.setup();
-  const EpisodeResult r = run_episode(world_.runner(), params, s.rules, s.weights, num_cells_);
+  const EpisodeResult r = run_ensemble(world_, params, num_cells_);
   return {r.valid, r.fitness, r.final_x, r.final_y, r.final_yaw, r.heading, r.cell, r.steps};
 }
 

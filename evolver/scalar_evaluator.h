@@ -1,6 +1,7 @@
 #pragma once
-// The reference evaluator: one episode per parameter vector with the scalar SRBD code of
-// core/srbd, spread over a number of threads. Results do not depend on the thread count.
+// The reference evaluator: one episode (or the [robust] ensemble, run_ensemble) per parameter
+// vector with the scalar SRBD code of core/srbd, spread over a number of threads. Results do not
+// depend on the thread count.
 #include "core/srbd/srbd_config.h"
 #include "evolver/batch_evaluator.h"
 
@@ -12,7 +13,7 @@ class ScalarEvaluator : public BatchEvaluator {
   ScalarEvaluator(const SrbdWorld& world, int num_cells, int threads);
   int num_params() const override { return world_.runner().shape().num_params(); }
   void evaluate(std::span<const float> genomes, std::span<Evaluation> out) override;
-  // One episode (also what each thread runs).
+  // One genome's episode or ensemble (also what each thread runs).
   Evaluation evaluate_one(std::span<const float> params) const;
 
  private:

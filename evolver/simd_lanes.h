@@ -32,6 +32,7 @@ inline constexpr int kLanes = 4;
 
 using VF = float __attribute__((vector_size(4 * kLanes)));
 using VI = int32_t __attribute__((vector_size(4 * kLanes)));
+using VU = uint32_t __attribute__((vector_size(4 * kLanes)));
 
 inline VF splat(float x) {
   return VF{} + x;
@@ -141,6 +142,22 @@ inline VF vatan2(VF y, VF x) {
 // asin(x) for x in [-1, 1].
 inline VF vasin(VF x) {
   return vatan2(x, vsqrt(vmax((1.0f - x) * (1.0f + x), VF{})));
+}
+
+// The mixing of noise_hash (core/srbd/perturbation.h) on lanes: h = key ^ step C1 ^ input C2
+// given, the rest here, bit for bit the scalar one.
+inline VU noise_hash(VU h) {
+  h ^= h >> 16;
+  h *= 0x7FEB352Du;
+  h ^= h >> 15;
+  h *= 0x846CA68Bu;
+  h ^= h >> 16;
+  return h;
+}
+// noise_unit: sqrt(3) (2u - 1), u = (h >> 8) 2^-24 (exact in float).
+inline VF noise_unit(VU h) {
+  const VI top = reinterpret_cast<VI>(h >> 8);
+  return 1.7320508075688772f * (2.0f * (to_float(top) * 0x1.0p-24f) - 1.0f);
 }
 
 }  // namespace evoloco::simd

@@ -60,10 +60,17 @@ struct EpisodeResult {
   int cell = 0;
   int steps = 0;            // steps simulated
   bool terminated = false;  // ended early by a rule
+  EpisodeSums sums;         // of the episode (valid only), fallen_steps including the margin
 };
 
 double episode_fitness(const EpisodeSums& sums, double final_x, double final_y, int total_steps,
                        const FitnessWeights& w);
+// The same terms scored along a given heading theta (rad) instead of the episode's own: the
+// distance is the progress x cos(theta) + y sin(theta), the lateral error is measured from the
+// line of heading theta and the yaw error from its desired yaw. A perturbed episode of an
+// ensemble is scored along its nominal episode's heading (combine_ensemble).
+double episode_fitness_along(const EpisodeSums& sums, double final_x, double final_y, double theta,
+                             int total_steps, const FitnessWeights& w);
 
 // Runs one episode from model.initial_state(). on_step(state, applied forces) after each step
 // (use it to record a trajectory); pass nullptr-like no-op for evaluation.
@@ -74,20 +81,25 @@ EpisodeResult run_episode(const PolicyRunner& runner, std::span<const float> par
 EpisodeResult run_episode(const PolicyRunner& runner, std::span<const float> params,
                           const EpisodeRules& rules, const FitnessWeights& weights, int num_cells);
 
+// The episode loop on `model` (the model the body lives in: its box decides the box terms)
+// from state s0, step(state, applied forces) advancing the state one step.
+template <class Step, class OnStep>
+EpisodeResult run_episode_from(const SrbdModel& model, SrbdState s0, Step&& step,
+                               const EpisodeRules& rules, const FitnessWeights& weights,
+                               int num_cells, OnStep&& on_step);
+
 // ----------------------------------------------------------------------------------------
-template <class OnStep>
-EpisodeResult run_episode(const PolicyRunner& runner, std::span<const float> params,
-                          const EpisodeRules& rules, const FitnessWeights& weights, int num_cells,
-                          OnStep&& on_step) {
-  const SrbdModel& model = runner.model();
-  SrbdState s = model.initial_state();
+template <class Step, class OnStep>
+EpisodeResult run_episode_from(const SrbdModel& model, SrbdState s, Step&& step,
+                               const EpisodeRules& rules, const FitnessWeights& weights,
+                               int num_cells, OnStep&& on_step) {
   const double x0 = s.p_world.x(), y0 = s.p_world.y();
   const double z0 = model.parameters().start_height;
   EpisodeSums sums;
   EpisodeResult r;
   FootForces applied;
   for (int t = 0; t < rules.steps; ++t) {
-    runner.step(s, params, &applied);
+    step(s, &applied);
     r.steps = t + 1;
     if (!all_finite(s)) return r;  // invalid
     on_step(static_cast<const SrbdState&>(s), static_cast<const FootForces&>(applied));
@@ -125,7 +137,7 @@ EpisodeResult run_episode(const PolicyRunner& runner, std::span<const float> par
   r.final_yaw = heading_yaw(s.R_world_body);
   if (!r.terminated && sums.fallen_steps == 0) {
     for (int t = 0; t < rules.fall_margin_steps; ++t) {
-      runner.step(s, params, &applied);
+      step(s, &applied);
       const Eigen::Vector3d e = euler_xyz(s.R_world_body);
       if (!all_finite(s) || s.p_world.z() < rules.min_height_m ||
           std::abs(e.x()) > rules.max_tilt_rad || std::abs(e.y()) > rules.max_tilt_rad) {
@@ -144,7 +156,18 @@ EpisodeResult run_episode(const PolicyRunner& runner, std::span<const float> par
   r.heading = std::atan2(r.final_y, r.final_x);
   r.cell = heading_cell(r.heading, num_cells);
   r.fitness = episode_fitness(sums, r.final_x, r.final_y, rules.steps, weights);
+  r.sums = sums;
   return r;
+}
+
+template <class OnStep>
+EpisodeResult run_episode(const PolicyRunner& runner, std::span<const float> params,
+                          const EpisodeRules& rules, const FitnessWeights& weights, int num_cells,
+                          OnStep&& on_step) {
+  return run_episode_from(
+      runner.model(), runner.model().initial_state(),
+      [&](SrbdState& s, FootForces* applied) { runner.step(s, params, applied); }, rules, weights,
+      num_cells, on_step);
 }
 
 }  // namespace evoloco

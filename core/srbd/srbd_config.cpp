@@ -32,7 +32,10 @@ void add_srbd_options(po::options_description& o) {
       "m, start the COM this much above the nominal stance height")(
       "model.unload_outside_box", po::value<bool>()->default_value(true),
       "a stance foot outside its box exerts no force")(
-      "policy.hidden", po::value<int>()->default_value(5), "hidden neurons")(
+      "model.legs", po::value<std::string>()->default_value("box"),
+      "box: the box only (the paper's model) | urdf: also the URDF legs' reach within their "
+      "joint limits and torque limits J^T f")("policy.hidden", po::value<int>()->default_value(5),
+                                              "hidden neurons")(
       "policy.residual", po::value<double>()->default_value(0.5),
       "normal force = baseline (1 + residual * output)")(
       "policy.tangential_ratio", po::value<double>()->default_value(0.3),
@@ -65,6 +68,7 @@ void add_srbd_options(po::options_description& o) {
       "fitness.fall", po::value<double>()->default_value(5.0), "weight of the fallen fraction")(
       "fitness.fall_event", po::value<double>()->default_value(0.0),
       "subtracted once from an episode that falls at all");
+  add_robust_options(o);
 }
 
 namespace {
@@ -104,6 +108,9 @@ SrbdSetup srbd_setup(const Config& c) {
   s.model.box_half_extent = Eigen::Vector3d(box[0], box[1], box[2]);
   s.model.unload_outside_box = c.get<bool>("model.unload_outside_box");
   s.model.start_height_offset_m = c.get_in_range<double>("model.start_height_offset", -1.0, 1.0);
+  const auto legs = c.get<std::string>("model.legs");
+  if (legs != "box" && legs != "urdf") c.fail("model.legs", "must be 'box' or 'urdf'");
+  s.model.legs_from_urdf = legs == "urdf";
   s.num_hidden = c.get_in_range<int>("policy.hidden", 1, kMaxPolicyHidden);
   s.mapping.residual = c.get_in_range<double>("policy.residual", 0.0, 1.0);
   s.mapping.tangential_ratio = c.get_in_range<double>("policy.tangential_ratio", 0.0, 1.0);
@@ -126,6 +133,7 @@ SrbdSetup srbd_setup(const Config& c) {
   s.weights.box = c.get_in_range<double>("fitness.box", 0.0, 1e6);
   s.weights.fall = c.get_in_range<double>("fitness.fall", 0.0, 1e6);
   s.weights.fall_event = c.get_in_range<double>("fitness.fall_event", 0.0, 1e6);
+  s.robust = robust_options(c);
   return s;
 }
 
@@ -138,7 +146,8 @@ SrbdSetup srbd_setup_from_text(const std::string& text, const std::filesystem::p
   for (; std::getline(in, line);) {
     if (!line.empty() && line[0] == '[') section = line;
     const bool srbd = section == "[robot]" || section == "[gait]" || section == "[model]" ||
-                      section == "[policy]" || section == "[episode]" || section == "[fitness]";
+                      section == "[policy]" || section == "[episode]" || section == "[fitness]" ||
+                      section == "[robust]";
     if (!srbd) continue;
     if (section == "[robot]" && line.rfind("description", 0) == 0) {
       const auto eq = line.find('=');
@@ -182,8 +191,10 @@ namespace {
 SrbdModel make_model(const SrbdSetup& setup, std::string& robot_name) {
   const RobotModel robot = RobotModel::load(setup.robot_file);
   robot_name = robot.name();
-  return SrbdModel(SrbdModelParameters::from_robot(robot.srbd_parameters(), setup.model),
-                   setup.gait);
+  const SrbdParameters sp = robot.srbd_parameters();
+  SrbdModelParameters p = SrbdModelParameters::from_robot(sp, setup.model);
+  if (setup.model.legs_from_urdf) p.legs = LegLimits::from_robot(robot, sp.com_body);
+  return SrbdModel(p, setup.gait);
 }
 }  // namespace
 

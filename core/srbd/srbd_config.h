@@ -1,12 +1,13 @@
 #pragma once
-// The SRBD setup as configuration: sections [robot], [gait], [model], [policy], [episode] and
-// [fitness]. The evolver reads it from its INI file, the controller from the archive's
-// config_text, so both run the same model.
+// The SRBD setup as configuration: sections [robot], [gait], [model], [policy], [episode],
+// [fitness] and [robust] (core/srbd/perturbation.h). The evolver reads it from its INI file, the
+// controller from the archive's config_text, so both run the same model.
 #include <filesystem>
 #include <string>
 
 #include "core/config/config.h"
 #include "core/srbd/episode.h"
+#include "core/srbd/perturbation.h"
 
 namespace evoloco {
 
@@ -18,6 +19,7 @@ struct SrbdSetup {
   int num_hidden = 5;
   EpisodeRules rules;
   FitnessWeights weights;
+  RobustOptions robust;  // K = 1: the nominal episode only
 };
 
 void add_srbd_options(po::options_description& options);

@@ -38,7 +38,7 @@ SrbdModel::SrbdModel(const SrbdModelParameters& parameters, const Gait& gait)
   if (!inertia_inv_.allFinite()) throw std::invalid_argument("SRBD: inertia is singular");
 }
 
-SrbdState SrbdModel::initial_state() const {
+SrbdState SrbdModel::initial_state(int phase_shift) const {
   SrbdState s;
   s.p_world = Eigen::Vector3d(0, 0, p_.start_height + p_.options.start_height_offset_m);
   s.num_feet = p_.num_feet;
@@ -47,7 +47,7 @@ SrbdState SrbdModel::initial_state() const {
     f.position_world = s.p_world + p_.nominal_foot_body[i];
     f.position_world.z() = 0;
     f.next_foothold_world = f.position_world;
-    f.phase = gait_.initial_phase[i];
+    f.phase = gait_.initial_phase[i] + phase_shift;
     f.stance = !gait_.in_swing(f.phase);
   }
   return s;
@@ -79,20 +79,35 @@ Eigen::Vector3d SrbdModel::foothold(const SrbdState& s, int foot) const {
   return p;
 }
 
-void SrbdModel::step(SrbdState& s, const FootForces& wanted, FootForces* applied) const {
+Eigen::Vector3d SrbdModel::exert(const SrbdState& s, int i, const Eigen::Vector3d& wanted) const {
+  if (p_.options.unload_outside_box && box_excess(foot_offset_body(s, i)) > 0) {
+    return Eigen::Vector3d::Zero();
+  }
+  if (!p_.legs.enabled) return project_force(wanted);
+  const LegGeometry& leg = p_.legs.legs[i];
+  const Eigen::Matrix3d Rt = s.R_world_body.transpose();
+  const Eigen::Vector3d contact = Rt * (s.feet[i].position_world - s.p_world);
+  const LegSolution sol = solve_leg(leg, contact + leg.foot_radius * Rt.col(2));
+  if (!sol.reachable) return Eigen::Vector3d::Zero();
+  const Eigen::Vector3d f = project_force(wanted);
+  return f * torque_scale(leg, leg_torques(leg, sol, contact, Rt * f));
+}
+
+void SrbdModel::step(SrbdState& s, const FootForces& wanted, FootForces* applied,
+                     const Eigen::Vector3d* push_world) const {
   const double m = p_.mass;
   const double dt = p_.options.dt_s;
   Eigen::Vector3d f_total(0, 0, -m * p_.options.gravity);
+  if (push_world) f_total += *push_world;
   Eigen::Vector3d tau_world = Eigen::Vector3d::Zero();
+  const Eigen::Vector3d lever_origin = s.p_world + s.R_world_body * p_.com_offset_body;
   for (int i = 0; i < p_.num_feet; ++i) {
     Eigen::Vector3d f = Eigen::Vector3d::Zero();
     const FootState& foot = s.feet[i];
-    if (foot.stance && !(p_.options.unload_outside_box && box_excess(foot_offset_body(s, i)) > 0)) {
-      f = project_force(wanted[i]);
-    }
+    if (foot.stance) f = exert(s, i, wanted[i]);
     if (applied) (*applied)[i] = f;
     f_total += f;
-    tau_world += (foot.position_world - s.p_world).cross(f);
+    tau_world += (foot.position_world - lever_origin).cross(f);
   }
   const Eigen::Vector3d& w = s.omega_body;
   const Eigen::Vector3d omega_dot =

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "core/srbd/gait.h"
+#include "core/srbd/leg_model.h"
 
 namespace evoloco {
 
@@ -43,6 +44,8 @@ struct SrbdOptions {
   Eigen::Vector3d box_half_extent{0.15, 0.10, 0.10};  // m, foot box around nominal, body axes
   bool unload_outside_box = true;      // a stance foot outside its box exerts no force
   double start_height_offset_m = 0.0;  // start the COM this much above the nominal height
+  // model.legs = urdf: SrbdWorld fills SrbdModelParameters::legs from the robot's URDF.
+  bool legs_from_urdf = false;
 };
 
 struct SrbdModelParameters {
@@ -52,6 +55,11 @@ struct SrbdModelParameters {
   std::array<Eigen::Vector3d, kMaxFeet> nominal_foot_body = zero_per_foot();  // m, rel. COM, body
   double start_height = 0;  // m, COM height at the nominal stance
   SrbdOptions options;
+  // model.legs = urdf: the legs' reach and torque limits (LegLimits::enabled false: the box only).
+  LegLimits legs;
+  // Model error of a perturbed episode (core/srbd/perturbation.h): the point the contact forces'
+  // lever arms are taken about lies this far from the state's COM (body axes); 0 nominally.
+  Eigen::Vector3d com_offset_body = Eigen::Vector3d::Zero();
 
   // From RobotModel::srbd_parameters(): nominal feet = feet_body - com_body, start height =
   // base_height + com_body.z.
@@ -85,7 +93,8 @@ class SrbdModel {
 
   // At rest at the start height (+ start_height_offset_m), level, feet at their nominal points on
   // the ground, phases from the gait; every foot's planned foothold is its nominal point.
-  SrbdState initial_state() const;
+  // phase_shift (steps) is added to every foot's initial phase.
+  SrbdState initial_state(int phase_shift = 0) const;
 
   // The force a stance foot can exert for a wanted one: normal (z) clamped to
   // [normal_force_min, normal_force_max], tangential (x, y) clamped to +-mu * normal.
@@ -99,11 +108,17 @@ class SrbdModel {
   // Raibert-like foothold: p_b + R (r_ref + k_foot R^T v_b), z = 0 (flat terrain).
   Eigen::Vector3d foothold(const SrbdState& s, int foot) const;
 
-  // One step (see docs/evolver.md for the exact order): forces of swing feet and of stance feet
-  // outside their box are zero, the rest projected (project_force); Newton-Euler; semi-implicit
-  // Euler; phases advance, lift-offs plan footholds, touch-downs place feet. `applied` (may be
-  // null) receives the forces exerted.
-  void step(SrbdState& s, const FootForces& wanted_world, FootForces* applied = nullptr) const;
+  // The force a stance foot exerts for a wanted one: zero outside its box (unload_outside_box)
+  // or beyond its leg's reach (legs enabled), else project_force, then scaled down to the leg's
+  // joint torque limits (legs enabled).
+  Eigen::Vector3d exert(const SrbdState& s, int foot, const Eigen::Vector3d& wanted_world) const;
+
+  // One step (see docs/evolver.md for the exact order): forces of swing feet are zero, those of
+  // stance feet as exert(); Newton-Euler; semi-implicit Euler; phases advance, lift-offs plan
+  // footholds, touch-downs place feet. `applied` (may be null) receives the forces exerted;
+  // `push_world` (may be null) is an external force on the COM (N, world).
+  void step(SrbdState& s, const FootForces& wanted_world, FootForces* applied = nullptr,
+            const Eigen::Vector3d* push_world = nullptr) const;
 
  private:
   SrbdModelParameters p_;

@@ -11,3 +11,5 @@ evoloco_add_test(batched_evaluator_test SOURCES batched_evaluator_test.cpp LIBS 
 evoloco_add_test(evolver_evaluator_option_test SOURCES evolver_evaluator_option_test.cpp LIBS evolver test_support LABEL unit)
 evoloco_add_test(worker_pool_test SOURCES worker_pool_test.cpp LIBS evolver LABEL unit)
 evoloco_add_test(rng_test SOURCES rng_test.cpp LIBS evolver LABEL unit)
+evoloco_add_test(leg_model_test SOURCES leg_model_test.cpp LIBS core test_support LABEL unit)
+evoloco_add_test(ensemble_test SOURCES ensemble_test.cpp LIBS evolver test_support LABEL unit)

@@ -114,10 +114,12 @@ TEST(BatchedEvaluator, AgreesWithScalarOnRandomPolicies) {
 // Evolved policies walk (or hop) up to the whole episode, where the dynamics amplify any
 // rounding: the tolerance comes from the reference's own spread for a 1-ulp change of the
 // weights, printed next to the batched deviation.
-void expect_close_on_evolved(const std::string& config, uint64_t seed) {
+void expect_close_on_evolved(const std::string& config, uint64_t seed,
+                             void (*modify)(SrbdSetup&) = nullptr, int64_t evals = 6000) {
   SrbdSetup setup = config_setup(config);
+  if (modify) modify(setup);
   const SrbdWorld world(setup);
-  const auto g = evolved_elites(world, 6000, seed);
+  const auto g = evolved_elites(world, evals, seed);
   ScalarEvaluator scalar(world, 180, 2);
   BatchedEvaluator batched(world, 180, 2);
   const auto ref = run(scalar, g);
@@ -127,7 +129,9 @@ void expect_close_on_evolved(const std::string& config, uint64_t seed) {
   const Agreement a = compare(ref, run(batched, g));
   const Agreement u = compare(ref, run(scalar, nudged));
   int full = 0;
-  for (const auto& e : ref) full += e.valid && e.steps == setup.rules.steps ? 1 : 0;
+  for (const auto& e : ref) {
+    full += e.valid && e.steps == setup.rules.steps * setup.robust.episodes ? 1 : 0;
+  }
   std::printf("%s: %d evolved elites, %d run the whole episode\n", config.c_str(), a.n, full);
   a.print("  batched vs scalar");
   u.print("  scalar, weights +-1 ulp, vs scalar");
@@ -147,6 +151,23 @@ TEST(BatchedEvaluator, AgreesWithScalarOnEvolvedTrot) {
 
 TEST(BatchedEvaluator, AgreesWithScalarOnEvolvedJump) {
   expect_close_on_evolved("jump.ini", 6);
+}
+
+// The shipped robust, leg-limited setup on evolved policies (the ensemble of every genome).
+TEST(BatchedEvaluator, AgreesWithScalarOnEvolvedRobustTrot) {
+  expect_close_on_evolved(
+      "trot.ini", 7,
+      [](SrbdSetup& s) {
+        s.model.legs_from_urdf = true;
+        s.robust.episodes = 4;
+        s.robust.start_speed = {0, 0.2};
+        s.robust.push_force = {0, 80};
+        s.robust.mass = {0.9, 1.2};
+        s.robust.friction = {0.7, 1.0};
+        s.robust.noise_velocity = {0, 0.03};
+        s.robust.delay = {0, 1};
+      },
+      3000);
 }
 
 // Every option of the force mapping, the model and the episode rules, each against the
@@ -186,10 +207,60 @@ TEST(BatchedEvaluator, AgreesWithScalarForEveryOption) {
          s.model.mu = 0.6;
        }},
       {"7 hidden neurons (general kernel)", [](SrbdSetup& s) { s.num_hidden = 7; }},
-      {"jump gait, start low", [](SrbdSetup& s) {
+      {"jump gait, start low",
+       [](SrbdSetup& s) {
          s.gait = Gait::make("jump", 60, 20, {40, 40, 40, 40});
          s.model.start_height_offset_m = -0.05;
          s.model.box_half_extent.z() = 0.10;  // as jump.ini: the low start needs the room
+       }},
+      {"legs urdf", [](SrbdSetup& s) { s.model.legs_from_urdf = true; }},
+      {"legs urdf, wide box, on_box terminate",
+       [](SrbdSetup& s) {
+         s.model.legs_from_urdf = true;
+         s.model.box_half_extent = Eigen::Vector3d(0.3, 0.3, 0.3);
+         s.rules.on_box = ViolationRule::terminate;
+       }},
+      {"robust K 4: start state, push",
+       [](SrbdSetup& s) {
+         s.robust.episodes = 4;
+         s.robust.start_speed = {0, 0.3};
+         s.robust.start_yaw_rate = {-0.3, 0.3};
+         s.robust.start_roll = {-0.05, 0.05};
+         s.robust.start_pitch = {-0.05, 0.05};
+         s.robust.start_height = {-0.02, 0.02};
+         s.robust.start_phase = {0, 59};
+         s.robust.push_force = {50, 100};
+         s.robust.push_time = {0.3, 1.5};
+         s.robust.push_duration = {0.1, 0.2};
+       }},
+      {"robust K 4: model error",
+       [](SrbdSetup& s) {
+         s.robust.episodes = 4;
+         s.robust.mass = {0.8, 1.3};
+         s.robust.inertia = {0.7, 1.3};
+         s.robust.com_offset = {0, 0.05};
+         s.robust.friction = {0.4, 1.0};
+         s.robust.box = {0.7, 1.0};
+       }},
+      {"robust K 4: noise, delay, worst",
+       [](SrbdSetup& s) {
+         s.robust.episodes = 4;
+         s.robust.fitness = EnsembleFitness::worst;
+         s.robust.noise_position = {0, 0.005};
+         s.robust.noise_velocity = {0, 0.05};
+         s.robust.noise_angle = {0, 0.01};
+         s.robust.noise_rate = {0, 0.05};
+         s.robust.delay = {0, 3};
+       }},
+      {"robust K 3, legs urdf, fall margin", [](SrbdSetup& s) {
+         s.model.legs_from_urdf = true;
+         s.rules.fall_margin_steps = 100;
+         s.robust.episodes = 3;
+         s.robust.mass = {0.9, 1.2};
+         s.robust.push_force = {50, 100};
+         s.robust.push_time = {0.3, 1.5};
+         s.robust.delay = {0, 2};
+         s.robust.noise_angle = {0, 0.01};
        }}};
   for (const Variant& v : variants) {
     SrbdSetup s = base;
