@@ -88,7 +88,8 @@ struct BatchedKernel {
   bool legs = false;
   struct Leg {
     float hip[3], hfe_x, hfe_z, thigh_x, thigh_z, shank_x, shank_z, lateral, radius;
-    float len2, inv_2c, cpsi, spsi, knee_sign, q_lo[3], q_hi[3], tau_max[3];
+    float len2, inv_2c, cpsi, spsi, knee_sign, tau_max[3];
+    float mid_c[3], mid_s[3], half_c[3];  // cos, sin of the limits' middle, cos of half range
   } leg[kMaxFeet];
   // The leg of stance foot i at s_t (solve_leg in float): contact point rel. HAA (body axes),
   // the HAA rotation and the knee. Returns the lanes whose leg reaches the foot within limits.
@@ -126,10 +127,11 @@ struct BatchedKernel {
     const VF c2 = c2n * inv_h2, s2 = s2n * inv_h2;
     ls.knee_x = g.hfe_x + c2 * g.thigh_x + s2 * g.thigh_z;
     ls.knee_z = g.hfe_z - s2 * g.thigh_x + c2 * g.thigh_z;
-    const VF q1 = simd::vatan2(ls.s1, ls.c1), q2 = simd::vatan2(s2n, c2n),
-             q3 = simd::vatan2(s3, c3);
-    return ok_rho & ok_knee & (q1 >= g.q_lo[0]) & (q1 <= g.q_hi[0]) & (q2 >= g.q_lo[1]) &
-           (q2 <= g.q_hi[1]) & (q3 >= g.q_lo[2]) & (q3 <= g.q_hi[2]);
+    // q in [lo, hi] <=> cos(q - mid) >= cos(half): one dot product per joint, no atan2.
+    const VI in1 = ls.c1 * g.mid_c[0] + ls.s1 * g.mid_s[0] >= g.half_c[0];
+    const VI in2 = c2 * g.mid_c[1] + s2 * g.mid_s[1] >= g.half_c[1];
+    const VI in3 = c3 * g.mid_c[2] + s3 * g.mid_s[2] >= g.half_c[2];
+    return ok_rho & ok_knee & in1 & in2 & in3;
   }
   // The factor that brings the joint torques J^T f of force f (world) within the limits.
   VF leg_torque_scale(const Lanes& s, int i, const LegState& ls, VF fx, VF fy, VF fz) const {
@@ -632,8 +634,16 @@ BatchedEvaluator::BatchedEvaluator(const SrbdWorld& world, int num_cells, int th
     BatchedKernel::Leg& l = k->leg[i];
     for (int a = 0; a < 3; ++a) {
       l.hip[a] = f(g.hip[a]);
-      l.q_lo[a] = f(g.q_lower[a]);
-      l.q_hi[a] = f(g.q_upper[a]);
+      const double mid = 0.5 * (g.q_lower[a] + g.q_upper[a]);
+      const double half = 0.5 * (g.q_upper[a] - g.q_lower[a]);
+      if (!(half < 3.1)) {
+        throw std::invalid_argument(
+            "batched evaluator: model.legs = urdf needs joint ranges "
+            "below 2 pi - 0.08 rad");
+      }
+      l.mid_c[a] = f(std::cos(mid));
+      l.mid_s[a] = f(std::sin(mid));
+      l.half_c[a] = f(std::cos(half));
       l.tau_max[a] = f(g.torque_max[a]);
     }
     l.hfe_x = f(g.hfe.x());
