@@ -773,7 +773,7 @@ void BatchedEvaluator::evaluate(std::span<const float> genomes, std::span<Evalua
   for (size_t g = 0; g < n; ++g) {
     const EpisodeResult r = combine_ensemble(
         std::span<const EpisodeResult>(members_.data() + g * K, static_cast<size_t>(K)), k.rules,
-        k.weights, k.robust.fitness);
+        k.weights, k.robust.fitness, k.robust.fall);
     out[g] = {r.valid, r.fitness, r.final_x, r.final_y, r.final_yaw, r.heading, r.cell, r.steps};
   }
 }

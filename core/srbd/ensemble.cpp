@@ -49,7 +49,9 @@ EpisodeResult run_perturbed_episode(const PolicyRunner& runner, const Perturbati
 }
 
 EpisodeResult combine_ensemble(std::span<const EpisodeResult> m, const EpisodeRules& rules,
-                               const FitnessWeights& w, EnsembleFitness how) {
+                               const FitnessWeights& w, EnsembleFitness how,
+                               EnsembleFall fall_rule) {
+  const bool each = fall_rule == EnsembleFall::each;
   EpisodeResult r = m[0];
   if (m.size() == 1) return r;
   r.steps = 0;
@@ -63,13 +65,13 @@ EpisodeResult combine_ensemble(std::span<const EpisodeResult> m, const EpisodeRu
     double f;
     bool fell;
     if (!e.valid) {
-      f = -w.fall;
+      f = -w.fall - (each ? w.fall_event : 0.0);
       fell = true;
     } else {
       fell = e.sums.fallen_steps > 0;
       f = k == 0 ? e.fitness
                  : episode_fitness_along(e.sums, e.final_x, e.final_y, theta, rules.steps, w);
-      if (fell) f += w.fall_event;
+      if (fell && !each) f += w.fall_event;
     }
     any_fell |= fell;
     sum += f;
@@ -77,7 +79,7 @@ EpisodeResult combine_ensemble(std::span<const EpisodeResult> m, const EpisodeRu
   }
   const double combined =
       how == EnsembleFitness::mean ? sum / static_cast<double>(m.size()) : worst;
-  r.fitness = combined - (any_fell ? w.fall_event : 0.0);
+  r.fitness = combined - (any_fell && !each ? w.fall_event : 0.0);
   return r;
 }
 
@@ -92,7 +94,7 @@ EpisodeResult run_ensemble(const SrbdWorld& world, std::span<const float> params
     members[k] = run_perturbed_episode(world.runner(), d, params, s.rules, s.weights, num_cells);
   }
   return combine_ensemble(std::span<const EpisodeResult>(members.data(), K), s.rules, s.weights,
-                          s.robust.fitness);
+                          s.robust.fitness, s.robust.fall);
 }
 
 }  // namespace evoloco

@@ -31,8 +31,10 @@ EpisodeResult run_perturbed_episode(const PolicyRunner& runner, const Perturbati
 // the fitness is the mean (or the worst) of the members' fitnesses without fall_event, minus
 // fall_event once when any member fell. An invalid nominal episode makes the result invalid.
 // steps is the sum over the members. K = 1 returns member 0 unchanged.
+// With fall = each, every member keeps its own fall_event inside the mean (or worst) instead.
 EpisodeResult combine_ensemble(std::span<const EpisodeResult> members, const EpisodeRules& rules,
-                               const FitnessWeights& weights, EnsembleFitness how);
+                               const FitnessWeights& weights, EnsembleFitness how,
+                               EnsembleFall fall = EnsembleFall::any);
 
 // The whole ensemble of a genome in the world's setup (setup().robust).
 EpisodeResult run_ensemble(const SrbdWorld& world, std::span<const float> params, int num_cells);

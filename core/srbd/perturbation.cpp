@@ -74,7 +74,9 @@ void add_robust_options(po::options_description& o) {
       "robust.seed", po::value<uint64_t>()->default_value(0),
       "mixed into every genome's perturbation stream")(
       "robust.fitness", po::value<std::string>()->default_value("mean"),
-      "mean | worst: how the ensemble's fitnesses combine");
+      "mean | worst: how the ensemble's fitnesses combine")(
+      "robust.fall", po::value<std::string>()->default_value("any"),
+      "any: fitness.fall_event once if any episode fell | each: every episode pays its own");
   for (const Key& k : kKeys) {
     o.add_options()((std::string("robust.") + k.name).c_str(),
                     po::value<std::string>()->default_value(k.def),
@@ -93,6 +95,13 @@ RobustOptions robust_options(const Config& c) {
     r.fitness = EnsembleFitness::worst;
   else
     c.fail("robust.fitness", "must be 'mean' or 'worst'");
+  const auto fall = c.get<std::string>("robust.fall");
+  if (fall == "any")
+    r.fall = EnsembleFall::any;
+  else if (fall == "each")
+    r.fall = EnsembleFall::each;
+  else
+    c.fail("robust.fall", "must be 'any' or 'each'");
   for (const Key& k : kKeys) {
     const std::string key = std::string("robust.") + k.name;
     const auto v = c.get_numbers(key, 2);

@@ -29,11 +29,15 @@ struct Range {
 };
 
 enum class EnsembleFitness { mean, worst };
+// How falls of the ensemble pay fitness.fall_event: once if any member fell (any), or each
+// member its own, in the mean or worst like its other terms (each).
+enum class EnsembleFall { any, each };
 
 struct RobustOptions {
   int episodes = 1;  // K; 1: the nominal episode only (the evolver as before)
   uint64_t seed = 0;
   EnsembleFitness fitness = EnsembleFitness::mean;
+  EnsembleFall fall = EnsembleFall::any;
   // Start state.
   Range start_speed;     // m/s, horizontal, in a uniform direction
   Range start_yaw_rate;  // rad/s

@@ -215,6 +215,10 @@ TEST(Ensemble, CombinesAsDocumented) {
   const double f_fell = 3.0 - w.fall * 1e-3;
   EXPECT_NEAR(combine_ensemble(three, rules, w, EnsembleFitness::mean).fitness,
               (3.0 + 2 * f_fell) / 3 - w.fall_event, 1e-12);
+  // fall = each: every member pays its own fall_event inside the mean.
+  EXPECT_NEAR(
+      combine_ensemble(three, rules, w, EnsembleFitness::mean, EnsembleFall::each).fitness,
+      (3.0 + 2 * (f_fell - w.fall_event)) / 3, 1e-12);
   // A non-finite member counts as a fall at once.
   EpisodeResult bad;
   const EpisodeResult with_bad[] = {nominal, bad};
