@@ -116,7 +116,11 @@ int main(int argc, char** argv) {
     add_map_elites_options(cfg.options());
     add_srbd_options(cfg.options());
     if (!cfg.parse(argc, argv)) return 0;
-    const SrbdSetup setup = srbd_setup(cfg);
+    // The standard rows time the nominal episode (K = 1, the config's model); the robust rows
+    // below time the config's ensemble for each K.
+    const SrbdSetup config_setup = srbd_setup(cfg);
+    SrbdSetup setup = config_setup;
+    setup.robust.episodes = 1;
     const SrbdWorld world(setup);
     const int P = world.runner().shape().num_params();
     const MapElitesSettings mes = map_elites_settings(cfg);
@@ -212,10 +216,12 @@ int main(int argc, char** argv) {
     }
     std::printf("robust ensembles (batched, 2 threads, whole-episode policies, batch %zu%s):\n",
                 batch, setup.model.legs_from_urdf ? ", legs urdf" : "");
-    std::printf("%4s %16s %14s %12s\n", "K", "genome evals/s", "episodes/s", "steps/s");
+    std::printf("%4s %16s %14s %12s %22s\n", "K", "genome evals/s", "episodes/s", "steps/s",
+                "genome evals/CPU-s");
     for (const RobustRow& r : robust_rows) {
-      std::printf("%4d %16.0f %14.0f %11.2fM\n", r.episodes, r.row.episodes / r.row.seconds,
-                  r.episodes * r.row.episodes / r.row.seconds, r.row.steps_per_s() / 1e6);
+      std::printf("%4d %16.0f %14.0f %11.2fM %22.0f\n", r.episodes, r.row.episodes / r.row.seconds,
+                  r.episodes * r.row.episodes / r.row.seconds, r.row.steps_per_s() / 1e6,
+                  r.row.episodes / r.row.cpu_seconds);
     }
     auto find = [&](const std::string& e, const std::string& set, int threads) {
       for (const Row& r : rows) {
@@ -256,6 +262,7 @@ int main(int argc, char** argv) {
         const RobustRow& r = robust_rows[i];
         o << (i ? "," : "") << "\n    {\"episodes\": " << r.episodes
           << ", \"genome_evals_per_s\": " << r.row.episodes / r.row.seconds
+          << ", \"genome_evals_per_cpu_s\": " << r.row.episodes / r.row.cpu_seconds
           << ", \"steps_per_s\": " << r.row.steps_per_s() << ", \"seconds\": " << r.row.seconds
           << "}";
       }
