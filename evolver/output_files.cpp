@@ -63,6 +63,9 @@ void write_summary_json(const std::filesystem::path& path, const Summary& s) {
   j["wall_s"] = c.wall_s;
   j["steps_per_s"] = c.wall_s > 0 ? c.steps / c.wall_s : 0.0;
   j["episodes_per_s"] = c.wall_s > 0 ? c.evaluations / c.wall_s : 0.0;
+  // A genome evaluation is robust_episodes SRBD episodes (the ensemble of [robust]).
+  j["robust_episodes"] = s.robust_episodes;
+  j["genome_evals_per_s"] = c.wall_s > 0 ? c.evaluations / c.wall_s : 0.0;
   j["coverage"] = s.coverage;
   j["num_cells"] = s.num_cells;
   j["qd_score"] = s.qd_score;
