@@ -120,7 +120,9 @@ void SimNode::publish_state() {
   s.rejected_bad_mac = static_cast<int32_t>(c.bad_mac);
   s.rejected_replayed = static_cast<int32_t>(c.replayed);
   if (c.dropped() > reported_drops_) {
+    // As for a command the simulator rejects itself: flagged until the next accepted one.
     reported_drops_ = c.dropped();
+    s.flags |= robot_state_t::FLAG_CMD_REJECTED;
     s.reject_text = bus_.last_auth_refusal().empty() || c.auth_dropped() == 0
                         ? "ROBOT_COMMAND dropped undecoded: " + c.decode.text()
                         : bus_.last_auth_refusal();

@@ -7,7 +7,7 @@ set_target_properties(fake_robot PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BIN
 evoloco_add_test(robot_check_test SOURCES robot_check_test.cpp LIBS core
                  LABEL integration NETNS TIMEOUT 180)
 target_compile_definitions(robot_check_test PRIVATE FAKE_ROBOT="$<TARGET_FILE:fake_robot>")
-add_dependencies(robot_check_test fake_robot evoloco-robot-check evoloco-simulator)
+add_dependencies(robot_check_test fake_robot evoloco-robot-check evoloco-simulator evoloco-keygen)
 
 evoloco_add_test(launch_test SOURCES launch_test.cpp LIBS core LABEL integration NETNS TIMEOUT 180)
 add_dependencies(launch_test evoloco-launch evoloco-simulator evoloco-controller)

@@ -28,12 +28,15 @@ struct CheckRun {
 // Runs the checker against whatever robot listens on suffix. The figures of a loaded CI machine
 // are not what these tests are about: rate and watchdog upper-bound tolerances are wide (the
 // watchdog lower bound stays exact, load cannot break it).
-CheckRun run_checker(const ScratchDir& dir, const std::string& suffix) {
+CheckRun run_checker(const ScratchDir& dir, const std::string& suffix,
+                     const std::vector<std::string>& extra = {}) {
   const auto log = dir.path() / ("check" + suffix + ".txt");
-  Subprocess check({bin_path("evoloco-robot-check").string(), "--lcm.channel_suffix=" + suffix,
-                    "--check.robot=" + source_path("config/robots/anymal.ini").string(),
-                    "--check.rate_tolerance=0.5", "--check.watchdog_tolerance_ms=30"},
-                   log);
+  std::vector<std::string> argv = {
+      bin_path("evoloco-robot-check").string(), "--lcm.channel_suffix=" + suffix,
+      "--check.robot=" + source_path("config/robots/anymal.ini").string(),
+      "--check.rate_tolerance=0.5", "--check.watchdog_tolerance_ms=30"};
+  argv.insert(argv.end(), extra.begin(), extra.end());
+  Subprocess check(argv, log);
   CheckRun run;
   run.status = check.wait_for(120s).value_or(-1);
   run.output = read_text(log);
@@ -54,6 +57,30 @@ TEST(RobotCheck, TheSimulatorIsConformant) {
   EXPECT_EQ(run.status, 0) << run.output;
   EXPECT_NE(run.output.find("CONFORMANT: 18 checks, 0 failed"), std::string::npos) << run.output;
   EXPECT_EQ(run.output.find("FAIL"), std::string::npos) << run.output;
+  EXPECT_EQ(sim.stop(), 0) << read_text(dir.path() / "sim.txt");
+}
+
+// With a key on both sides: the authentication rows are added (unauthenticated, forged,
+// tampered and replayed commands refused, counted and never applied) and everything passes.
+TEST(RobotCheck, TheKeyedSimulatorRefusesEveryUnauthenticCommand) {
+  ASSERT_TRUE(testing::udpm_available()) << "run inside scripts/netns-run";
+  ScratchDir dir("robot_check_keyed");
+  const std::string key = (dir.path() / "robot.key").string();
+  Subprocess keygen({bin_path("evoloco-keygen").string(), "--out", key}, dir.path() / "kg.txt");
+  ASSERT_EQ(keygen.wait_for(10s).value_or(-1), 0);
+  Subprocess sim(
+      {bin_path("evoloco-simulator").string(), "--config",
+       source_path("config/simulator.ini").string(), "--lcm.channel_suffix=_rckey",
+       "--sim.report_period=0", "--realtime.fifo_priority=80", "--security.key_file=" + key},
+      dir.path() / "sim.txt");
+  const CheckRun run = run_checker(dir, "_rckey", {"--security.key_file=" + key});
+  EXPECT_EQ(run.status, 0) << run.output;
+  EXPECT_NE(run.output.find("CONFORMANT: 23 checks, 0 failed"), std::string::npos) << run.output;
+  for (const char* row : {"reject unauthenticated", "reject forged", "reject tampered",
+                          "reject replayed (a good", "reject replayed (utime"}) {
+    EXPECT_NE(run.output.find(std::string("PASS  ") + row), std::string::npos) << row << "\n"
+                                                                               << run.output;
+  }
   EXPECT_EQ(sim.stop(), 0) << read_text(dir.path() / "sim.txt");
 }
 
