@@ -190,7 +190,9 @@ TEST_F(LoggerProcess, ExportDecodesEveryTypeFromARecordedRun) {
          testing::lcm_fields(testing::source_path("lcmtypes/" + type + ".lcm"))) {
       if (field == "cells") continue;  // in EVOLOCO_ARCHIVE.cells.csv
       bool found = false;
-      for (const auto& h : file.header) found = found || h == field || h.rfind(field + "[", 0) == 0;
+      for (const auto& h : file.header) {  // name, name[...] (array), name.x (nested struct)
+        found = found || h == field || h.rfind(field + "[", 0) == 0 || h.rfind(field + ".", 0) == 0;
+      }
       EXPECT_TRUE(found) << channel << " lacks " << field;
     }
   }

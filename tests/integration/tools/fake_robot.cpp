@@ -100,7 +100,9 @@ int main(int argc, char** argv) {
       counter = &s.rejected_gains;
     } else if (flaw != "accept-out-of-order" && c.seq <= s.last_command_seq) {
       counter = &s.rejected_out_of_order;
-    } else if (c.state_seq > s.seq || s.seq - c.state_seq > 10) {
+    } else if (c.state_seq > s.seq || s.seq - c.state_seq > 100) {
+      // 100 states, not the simulator's 10: a checker 10 ms behind on a loaded CI machine
+      // answers real states, and the checker's stale commands are 1000 states old.
       counter = &s.rejected_stale;
     }
     if (counter) {

@@ -39,7 +39,8 @@ fs::path write_sample_log(const fs::path& dir, const testing::SampleMessages& s)
   return w.files().front();
 }
 
-// Every field of the .lcm file has a column: the name itself or name[...] for arrays.
+// Every field of the .lcm file has a column: the name itself, name[...] for arrays, name.x for
+// the fields of a nested struct (auth.session, ...).
 void expect_every_field(const CsvFile& csv, const std::string& type,
                         const std::vector<std::string>& skip = {}) {
   const auto fields = testing::lcm_fields(testing::source_path("lcmtypes/" + type + ".lcm"));
@@ -47,7 +48,9 @@ void expect_every_field(const CsvFile& csv, const std::string& type,
   for (const auto& f : fields) {
     if (std::find(skip.begin(), skip.end(), f) != skip.end()) continue;
     bool found = false;
-    for (const auto& h : csv.header) found = found || h == f || h.rfind(f + "[", 0) == 0;
+    for (const auto& h : csv.header) {
+      found = found || h == f || h.rfind(f + "[", 0) == 0 || h.rfind(f + ".", 0) == 0;
+    }
     EXPECT_TRUE(found) << type << "." << f << " has no column";
   }
 }
@@ -125,7 +128,8 @@ TEST(CsvExport, ArraysThatGrowGetTheirColumnsInPlace) {
   }
   export_csv(log, {dir.path() / "csv", ChannelFilter()});
   const CsvFile csv = read_csv(dir.path() / "csv" / "SIM_CONTROL.csv");
-  EXPECT_EQ(csv.header.back(), "q[2]");
+  // q[2] joins q's columns (before the auth trailer's), not the end of the header.
+  EXPECT_EQ(*(std::find(csv.header.begin(), csv.header.end(), "q[2]") + 1), "auth.session");
   EXPECT_EQ(csv.at(0, "q[2]"), "");
   EXPECT_EQ(csv.at(1, "q[2]"), "3");
   const auto q1 = std::find(csv.header.begin(), csv.header.end(), "q[1]");
