@@ -2,6 +2,9 @@
 // process that breaks one clause of the contract at a time (each must fail its row).
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -31,10 +34,17 @@ struct CheckRun {
 CheckRun run_checker(const ScratchDir& dir, const std::string& suffix,
                      const std::vector<std::string>& extra = {}) {
   const auto log = dir.path() / ("check" + suffix + ".txt");
-  std::vector<std::string> argv = {
+  std::vector<std::string> argv;
+  // The checker plays a real-time controller: as root (CI), give it SCHED_FIFO like the robot,
+  // so a loaded machine does not starve it of the states it judges.
+  if (::geteuid() == 0 && std::filesystem::exists("/usr/bin/chrt")) {
+    argv = {"/usr/bin/chrt", "-f", "70"};
+  }
+  const std::vector<std::string> checker = {
       bin_path("evoloco-robot-check").string(), "--lcm.channel_suffix=" + suffix,
       "--check.robot=" + source_path("config/robots/anymal.ini").string(),
       "--check.rate_tolerance=0.5", "--check.watchdog_tolerance_ms=30"};
+  argv.insert(argv.end(), checker.begin(), checker.end());
   argv.insert(argv.end(), extra.begin(), extra.end());
   Subprocess check(argv, log);
   CheckRun run;
