@@ -3,8 +3,8 @@
 #include <fstream>
 
 #include "core/archive/archive_file.h"
+#include "core/transport/message_codec.h"
 #include "logger/log_reader.h"
-#include "viewer/decode.h"
 #include "viewer/frame_json.h"
 #include "viewer/page_builder.h"
 #include "viewer/robot_json.h"
@@ -28,7 +28,7 @@ ReplayPageSummary read_replay(const std::filesystem::path& log, const RobotModel
     const uint8_t* data = e->data.data();
     const size_t size = e->data.size();
     if (e->channel == options.state_channel) {
-      if (!decode_exact(data, size, state)) {
+      if (decode_message(data, size, state) != DecodeStatus::kOk) {
         ++s.undecodable;
         continue;
       }
@@ -40,14 +40,14 @@ ReplayPageSummary read_replay(const std::filesystem::path& log, const RobotModel
         pending = state;
       }
     } else if (e->channel == options.reference_channel) {
-      if (!decode_exact(data, size, reference)) {
+      if (decode_message(data, size, reference) != DecodeStatus::kOk) {
         ++s.undecodable;
         continue;
       }
       ++s.references;
       builder.on_reference(reference);
     } else if (e->channel == options.status_channel) {
-      if (!decode_exact(data, size, status)) {
+      if (decode_message(data, size, status) != DecodeStatus::kOk) {
         ++s.undecodable;
         continue;
       }

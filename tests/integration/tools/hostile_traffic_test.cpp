@@ -204,7 +204,7 @@ TEST_F(HostileTraffic, KeyedStackRefusesAndCountsEveryKind) {
   start(/*keyed=*/true);
   ASSERT_TRUE(wait_for([&] { return status_.mode == controller_status_t::MODE_STAND; }, 30s))
       << logs();
-  ASSERT_TRUE(wait_for([&] { return false; }, 1s) || true);  // settle in the stance
+  wait_for([&] { return false; }, 1s);  // settle in the stance (keeps reading the bus)
   const int64_t ticks_before = status_.ticks;
   const int64_t kernel_drops_before = udp_receive_buffer_drops();
   const Sprayed s = spray("random,truncated,bad_length,nan,replayed,reordered,bit_flipped,forged");
