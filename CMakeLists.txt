@@ -32,6 +32,13 @@ endif()
 if(EVOLOCO_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    # GCC 12's vptr check miscompiles a call through a pointer to member function of a
+    # non-polymorphic class (LCM's untyped subscribe: lcm-cpp-impl.hpp, cb_func): it reads the
+    # wrong address and crashes a correct program. docs/fuzzing.md has the five-line reproducer;
+    # clang's vptr check passes the same code.
+    add_compile_options(-fno-sanitize=vptr)
+  endif()
 endif()
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
