@@ -5,9 +5,6 @@ add_library(controller STATIC ${CONTROLLER_SOURCES})
 target_include_directories(controller PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(controller PUBLIC core)
 
-add_subdirectory(tracking)
-add_subdirectory(robustness)
-
 add_executable(evoloco-controller main.cpp)
 target_link_libraries(evoloco-controller PRIVATE controller)
 

@@ -1,4 +1,4 @@
-#include "controller/robustness/robustness_suite.h"
+#include "tools/robustness/robustness_suite.h"
 
 #include <algorithm>
 #include <atomic>

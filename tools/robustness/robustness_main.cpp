@@ -9,7 +9,7 @@
 #include <sstream>
 
 #include "controller/controller_options.h"
-#include "controller/robustness/robustness_suite.h"
+#include "tools/robustness/robustness_suite.h"
 #include "core/archive/archive_file.h"
 #include "simulator/simulator_options.h"
 

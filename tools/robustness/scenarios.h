@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "controller/tracking/batch_tracker.h"
+#include "tools/tracking/batch_tracker.h"
 #include "simulator/simulator.h"
 
 namespace evoloco {

@@ -10,7 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "controller/robustness/scenarios.h"
+#include "tools/robustness/scenarios.h"
 
 namespace evoloco {
 

@@ -1,4 +1,4 @@
-#include "controller/tracking/batch_tracker.h"
+#include "tools/tracking/batch_tracker.h"
 
 #include <algorithm>
 #include <chrono>

@@ -1,4 +1,4 @@
-#include "controller/robustness/scenarios.h"
+#include "tools/robustness/scenarios.h"
 
 #include <cmath>
 #include <numbers>

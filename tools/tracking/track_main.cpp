@@ -10,7 +10,7 @@
 #include <thread>
 
 #include "controller/controller_options.h"
-#include "controller/tracking/batch_tracker.h"
+#include "tools/tracking/batch_tracker.h"
 #include "core/archive/archive_file.h"
 #include "simulator/simulator_options.h"
 
