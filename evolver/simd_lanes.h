@@ -3,9 +3,9 @@
 // (one AVX-512 register with -march=native on this machine, AVX or SSE elsewhere) and the few
 // functions the SRBD step needs, branch-free, without transcendental library calls:
 //
-//   vtanh     Eigen's rational approximation for float (max error 2 ulp-ish, measured < 4e-7
-//             absolute on [-10, 10] by simd_lanes_test)
-//   vatan2    Cephes atanf range reduction + polynomial (measured < 5e-7 rad on a grid)
+//   vtanh     Eigen's rational approximation for float (within 1e-6 absolute of std::tanh
+//             on [-10, 10]: SimdLanes.MathIsAccurate in tests/unit/evolver/batched_evaluator_test)
+//   vatan2    Cephes atanf range reduction + polynomial (within 1e-6 rad, the same test)
 //   vasin     atan2(x, sqrt((1 - x)(1 + x)))
 //   vsqrt     the hardware square root (exact rounding)
 //   vrcp      1/x by division (exact rounding)
