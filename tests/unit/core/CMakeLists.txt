@@ -1,8 +1,15 @@
-evoloco_add_test(robot_model_test SOURCES robot_model_test.cpp LIBS core LABEL unit)
-evoloco_add_test(config_test SOURCES config_test.cpp LIBS core LABEL unit)
-evoloco_add_test(lcmtypes_test SOURCES lcmtypes_test.cpp LIBS lcmtypes LABEL unit)
-evoloco_add_test(lcm_bus_test SOURCES lcm_bus_test.cpp LIBS core LABEL unit)
-evoloco_add_test(message_codec_test SOURCES message_codec_test.cpp LIBS core logger_test_samples
-                 LABEL unit)
-evoloco_add_test(message_auth_test SOURCES message_auth_test.cpp LIBS core logger_test_samples
-                 LABEL unit)
+# Unit tests of core/, one folder per core/ module (srbd, policy, archive, config, robot,
+# transport, security, timing).
+evoloco_add_test(srbd_model_test SOURCES srbd/srbd_model_test.cpp LIBS core LABEL unit)
+evoloco_add_test(gait_descriptor_test SOURCES srbd/gait_descriptor_test.cpp LIBS core LABEL unit)
+evoloco_add_test(srbd_config_test SOURCES srbd/srbd_config_test.cpp LIBS core LABEL unit)
+evoloco_add_test(leg_model_test SOURCES srbd/leg_model_test.cpp LIBS core test_support LABEL unit)
+evoloco_add_test(policy_test SOURCES policy/policy_test.cpp LIBS core LABEL unit)
+evoloco_add_test(archive_file_test SOURCES archive/archive_file_test.cpp LIBS core LABEL unit)
+evoloco_add_test(config_test SOURCES config/config_test.cpp LIBS core LABEL unit)
+evoloco_add_test(robot_model_test SOURCES robot/robot_model_test.cpp LIBS core LABEL unit)
+evoloco_add_test(lcm_bus_test SOURCES transport/lcm_bus_test.cpp LIBS core LABEL unit)
+evoloco_add_test(message_codec_test SOURCES transport/message_codec_test.cpp
+                 LIBS core logger_test_samples LABEL unit)
+evoloco_add_test(message_auth_test SOURCES security/message_auth_test.cpp
+                 LIBS core logger_test_samples LABEL unit)

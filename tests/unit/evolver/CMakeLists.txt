@@ -1,16 +1,10 @@
-# Unit tests of the SRBD model, policy and archive format (core/) and of the evolver.
-evoloco_add_test(srbd_model_test SOURCES srbd_model_test.cpp LIBS core LABEL unit)
-evoloco_add_test(gait_descriptor_test SOURCES gait_descriptor_test.cpp LIBS core LABEL unit)
-evoloco_add_test(policy_test SOURCES policy_test.cpp LIBS core LABEL unit)
-evoloco_add_test(archive_file_test SOURCES archive_file_test.cpp LIBS core LABEL unit)
+# Unit tests of the evolver (MAP-Elites, the run loop, the evaluators, the reporter and the
+# process's option modules). The core/ tests are in tests/unit/core.
 evoloco_add_test(map_elites_test SOURCES map_elites_test.cpp LIBS evolver LABEL unit)
 evoloco_add_test(evolver_run_test SOURCES evolver_run_test.cpp LIBS evolver LABEL unit)
 evoloco_add_test(progress_publisher_test SOURCES progress_publisher_test.cpp LIBS evolver LABEL unit)
-evoloco_add_test(srbd_config_test SOURCES srbd_config_test.cpp LIBS core LABEL unit)
 evoloco_add_test(batched_evaluator_test SOURCES batched_evaluator_test.cpp LIBS evolver test_support LABEL unit)
-evoloco_add_test(evolver_evaluator_option_test SOURCES evolver_evaluator_option_test.cpp LIBS evolver test_support LABEL unit)
 evoloco_add_test(worker_pool_test SOURCES worker_pool_test.cpp LIBS evolver LABEL unit)
 evoloco_add_test(rng_test SOURCES rng_test.cpp LIBS evolver LABEL unit)
 evoloco_add_test(background_thread_test SOURCES background_thread_test.cpp LIBS evolver LABEL unit)
-evoloco_add_test(leg_model_test SOURCES leg_model_test.cpp LIBS core test_support LABEL unit)
 evoloco_add_test(ensemble_test SOURCES ensemble_test.cpp LIBS evolver test_support LABEL unit)
