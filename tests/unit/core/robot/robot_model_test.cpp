@@ -60,7 +60,7 @@ TEST(RobotModel, AxesAreHaaAboutXAndFlexionAboutY) {
   }
 }
 
-// FACTS.md: nominal stance feet at (+-0.46, +-0.25), trunk about 0.50 m above the ground.
+// docs/background.md: nominal stance feet at (+-0.46, +-0.25), trunk about 0.50 m above the ground.
 TEST(RobotModel, NominalStanceFeetMatchThePublishedFigures) {
   const RobotModel robot = anymal();
   const auto feet = robot.foot_positions_body(robot.nominal_q());
@@ -96,13 +96,14 @@ TEST(RobotModel, ForwardKinematicsMatchesHandComputation) {
             1e-12);
 }
 
-// Published whole-body figures: 30.42 kg; inertia 0.882, 1.855, 1.973 (the paper's SRBD) or
-// 0.946, 1.945, 2.018 (towr). Our leg inertias are estimates and our stance is wider than the
+// The mass is the sum of the URDF's link masses, 30.39 kg (base 16.79 + 4 x (1.42 + 1.63 +
+// 0.21 + 0.14)); the published whole-body figure is 30.42 kg. Published inertia: 0.882, 1.855,
+// 1.973 (the paper's SRBD) or 0.946, 1.945, 2.018 (towr). Our leg inertias are estimates and our stance is wider than the
 // paper's (feet at 0.45 m instead of 0.34 m), which puts more leg mass far out: the derived
 // inertia is within 35% of the published diagonal (docs/robot-model.md has the comparison).
 TEST(RobotModel, DerivedMassAndInertiaAreCloseToThePublishedValues) {
   const SrbdParameters p = anymal().srbd_parameters();
-  EXPECT_NEAR(p.mass, 30.42, 0.05);
+  EXPECT_NEAR(p.mass, 30.39, 1e-9);  // the same golden value as srbd_model_test
   const double published[3] = {0.882, 1.855, 1.973};
   for (int a = 0; a < 3; ++a) {
     EXPECT_GT(p.inertia_com(a, a), published[a]) << "axis " << a;

@@ -22,7 +22,7 @@ SrbdModelParameters anymal_parameters(const SrbdOptions& options = {}) {
 
 TEST(SrbdModel, ParametersFromTheRobot) {
   const auto p = anymal_parameters();
-  EXPECT_NEAR(p.mass, 30.39, 0.05);
+  EXPECT_NEAR(p.mass, 30.39, 1e-9);  // the URDF links' sum (robot_model_test)
   EXPECT_EQ(p.num_feet, 4);
   // Start height = trunk height + COM z; nominal feet on the ground at -start_height.
   for (int i = 0; i < 4; ++i) EXPECT_NEAR(p.nominal_foot_body[i].z(), -p.start_height, 1e-9);
