@@ -2,6 +2,8 @@
 
 #include <sstream>
 
+#include "core/archive/archive_file.h"
+
 namespace evoloco {
 
 void add_controller_options(po::options_description& o) {
@@ -135,6 +137,83 @@ ControllerParams controller_params(const Config& c, const RobotModel& robot,
   p.max_tilt_rad = c.get_in_range<double>("faults.max_tilt", 0.01, 3.2);
   p.min_base_height_m = c.get_in_range<double>("faults.min_height", -10.0, 10.0);
   return p;
+}
+
+void add_controller_process_options(po::options_description& o) {
+  add_controller_options(o);
+  o.add_options()("robot.file", po::value<std::string>()->default_value("config/robots/anymal.ini"),
+                  "robot description (URDF, feet, nominal stance)")(
+      "archive", po::value<std::string>()->default_value(""),
+      "archive file to load at start; empty: wait for EVOLOCO_ARCHIVE on the bus")(
+      "control.mode", po::value<std::string>()->default_value("real-time"),
+      "real-time (fixed-rate loop), lockstep (one command per state) or state-triggered (real "
+      "time, each arriving state starts a tick: a sensor-clocked loop)")(
+      "control.state_timeout_ms", po::value<double>()->default_value(20),
+      "ms without a robot state -> stale-state fault and damping (real-time and "
+      "state-triggered modes)")(
+      "control.lockstep_state_timeout_ms", po::value<double>()->default_value(2000),
+      "lockstep mode: ms without a robot state -> stale-state fault and damping (the robot "
+      "re-sends a state it has no answer to; keep this above its lockstep.resend_ms)")(
+      "control.status_rate", po::value<double>()->default_value(10), "Hz, CONTROLLER_STATUS")(
+      "control.reference_every", po::value<int>()->default_value(10),
+      "publish SRBD_REFERENCE every N ticks while walking (0: never)")(
+      "control.duration", po::value<double>()->default_value(0), "s, then exit; 0: until Ctrl-C")(
+      "control.auto_stand", po::value<bool>()->default_value(false),
+      "stand up as soon as the first robot state arrives")(
+      "realtime.fifo_priority", po::value<int>()->default_value(0),
+      "SCHED_FIFO priority of the loop (1-99); 0: normal scheduling")(
+      "realtime.lock_memory", po::value<bool>()->default_value(false),
+      "mlockall: no page faults in the loop")("realtime.cpu", po::value<int>()->default_value(-1),
+                                              "pin to this CPU; -1: any")(
+      "timing.warmup", po::value<double>()->default_value(1.0),
+      "s after the first robot state before ticks count in the timing figures")(
+      "timing.report", po::value<std::string>()->default_value(""),
+      "file for the per-tick timing figures at exit (key value lines); empty: none");
+}
+
+ControllerProcessSettings controller_process_settings(const Config& cfg) {
+  ControllerProcessSettings s;
+  s.robot_file = resolve_project_path(cfg.get_path("robot.file")).string();
+  if (!cfg.get<std::string>("archive").empty()) s.archive_file = cfg.get_path("archive").string();
+  s.auto_stand = cfg.get<bool>("control.auto_stand");
+  s.mode_name = cfg.get<std::string>("control.mode");
+  using Mode = ControllerNodeOptions::Mode;
+  if (s.mode_name == "real-time")
+    s.node.mode = Mode::kRealTime;
+  else if (s.mode_name == "lockstep")
+    s.node.mode = Mode::kLockstep;
+  else if (s.mode_name == "state-triggered")
+    s.node.mode = Mode::kStateTriggered;
+  else
+    cfg.fail("control.mode", "must be real-time, lockstep or state-triggered");
+  s.node.state_timeout_s =
+      cfg.get_in_range<double>("control.state_timeout_ms", 1.0, 60000.0) * 1e-3;
+  s.node.lockstep_state_timeout_s =
+      cfg.get_in_range<double>("control.lockstep_state_timeout_ms", 1.0, 3600000.0) * 1e-3;
+  s.node.status_rate_hz = cfg.get_in_range<double>("control.status_rate", 0.1, 1000.0);
+  s.node.reference_every = cfg.get_in_range<int>("control.reference_every", 0, 1000000);
+  s.node.duration_s = cfg.get_in_range<double>("control.duration", 0.0, 1e9);
+  s.node.timing_warmup_s = cfg.get_in_range<double>("timing.warmup", 0.0, 1e6);
+  s.timing_report = cfg.get<std::string>("timing.report");
+  s.realtime.fifo_priority = cfg.get_in_range<int>("realtime.fifo_priority", 0, 99);
+  s.realtime.lock_memory = cfg.get<bool>("realtime.lock_memory");
+  s.realtime.cpu = cfg.get_in_range<int>("realtime.cpu", -1, 1023);
+  return s;
+}
+
+std::optional<archive_t> start_controller(Controller& controller,
+                                          const ControllerProcessSettings& settings) {
+  std::optional<archive_t> archive;
+  if (!settings.archive_file.empty()) {
+    archive = load_archive(settings.archive_file);
+    controller.set_archive(*archive);
+  }
+  if (settings.auto_stand) {
+    policy_select_t stand{};
+    stand.command = policy_select_t::COMMAND_STAND;
+    controller.request(stand);
+  }
+  return archive;
 }
 
 }  // namespace evoloco

@@ -5,7 +5,6 @@
 
 #include "controller/controller_node.h"
 #include "controller/controller_options.h"
-#include "core/archive/archive_file.h"
 #include "core/timing/realtime.h"
 
 namespace {
@@ -14,82 +13,26 @@ volatile std::sig_atomic_t g_stop = 0;
 
 int main(int argc, char** argv) {
   return evoloco::run_main("evoloco-controller", [&] {
-    namespace po = evoloco::po;
     evoloco::Config cfg("evoloco-controller",
                         "tracks a policy of an archive on the robot: SRBD reference, whole-body "
                         "IK, joint impedance commands over LCM",
                         "config/controller.ini");
     evoloco::add_bus_options(cfg.options());
-    evoloco::add_controller_options(cfg.options());
-    cfg.options().add_options()("robot.file",
-                                po::value<std::string>()->default_value("config/robots/anymal.ini"),
-                                "robot description (URDF, feet, nominal stance)")(
-        "archive", po::value<std::string>()->default_value(""),
-        "archive file to load at start; empty: wait for EVOLOCO_ARCHIVE on the bus")(
-        "control.mode", po::value<std::string>()->default_value("real-time"),
-        "real-time (fixed-rate loop), lockstep (one command per state) or state-triggered (real "
-        "time, each arriving state starts a tick: a sensor-clocked loop)")(
-        "control.state_timeout_ms", po::value<double>()->default_value(20),
-        "ms without a robot state -> stale-state fault and damping (real-time and "
-        "state-triggered modes)")(
-        "control.lockstep_state_timeout_ms", po::value<double>()->default_value(2000),
-        "lockstep mode: ms without a robot state -> stale-state fault and damping (the robot "
-        "re-sends a state it has no answer to; keep this above its lockstep.resend_ms)")(
-        "control.status_rate", po::value<double>()->default_value(10), "Hz, CONTROLLER_STATUS")(
-        "control.reference_every", po::value<int>()->default_value(10),
-        "publish SRBD_REFERENCE every N ticks while walking (0: never)")(
-        "control.duration", po::value<double>()->default_value(0), "s, then exit; 0: until Ctrl-C")(
-        "control.auto_stand", po::value<bool>()->default_value(false),
-        "stand up as soon as the first robot state arrives")(
-        "realtime.fifo_priority", po::value<int>()->default_value(0),
-        "SCHED_FIFO priority of the loop (1-99); 0: normal scheduling")(
-        "realtime.lock_memory", po::value<bool>()->default_value(false),
-        "mlockall: no page faults in the loop")("realtime.cpu", po::value<int>()->default_value(-1),
-                                                "pin to this CPU; -1: any")(
-        "timing.warmup", po::value<double>()->default_value(1.0),
-        "s after the first robot state before ticks count in the timing figures")(
-        "timing.report", po::value<std::string>()->default_value(""),
-        "file for the per-tick timing figures at exit (key value lines); empty: none");
+    evoloco::add_controller_process_options(cfg.options());
     if (!cfg.parse(argc, argv)) return 0;
-    const std::string robot_file =
-        evoloco::resolve_project_path(cfg.get_path("robot.file")).string();
-    const evoloco::RobotModel robot = evoloco::RobotModel::load(robot_file);
-    const evoloco::ControllerParams params = evoloco::controller_params(cfg, robot, robot_file);
-    evoloco::ControllerNodeOptions node;
-    const std::string mode = cfg.get<std::string>("control.mode");
-    if (mode == "real-time")
-      node.mode = evoloco::ControllerNodeOptions::Mode::kRealTime;
-    else if (mode == "lockstep")
-      node.mode = evoloco::ControllerNodeOptions::Mode::kLockstep;
-    else if (mode == "state-triggered")
-      node.mode = evoloco::ControllerNodeOptions::Mode::kStateTriggered;
-    else
-      cfg.fail("control.mode", "must be real-time, lockstep or state-triggered");
-    node.state_timeout_s =
-        cfg.get_in_range<double>("control.state_timeout_ms", 1.0, 60000.0) * 1e-3;
-    node.lockstep_state_timeout_s =
-        cfg.get_in_range<double>("control.lockstep_state_timeout_ms", 1.0, 3600000.0) * 1e-3;
-    node.status_rate_hz = cfg.get_in_range<double>("control.status_rate", 0.1, 1000.0);
-    node.reference_every = cfg.get_in_range<int>("control.reference_every", 0, 1000000);
-    node.duration_s = cfg.get_in_range<double>("control.duration", 0.0, 1e9);
-    node.timing_warmup_s = cfg.get_in_range<double>("timing.warmup", 0.0, 1e6);
-    const std::string report_file = cfg.get<std::string>("timing.report");
-    evoloco::RealtimeRequest rt;
-    rt.fifo_priority = cfg.get_in_range<int>("realtime.fifo_priority", 0, 99);
-    rt.lock_memory = cfg.get<bool>("realtime.lock_memory");
-    rt.cpu = cfg.get_in_range<int>("realtime.cpu", -1, 1023);
+    const evoloco::ControllerProcessSettings settings = evoloco::controller_process_settings(cfg);
+    const evoloco::RobotModel robot = evoloco::RobotModel::load(settings.robot_file);
+    const evoloco::ControllerParams params =
+        evoloco::controller_params(cfg, robot, settings.robot_file);
+    const evoloco::ControllerNodeOptions& node = settings.node;
+    const std::string& mode = settings.mode_name;
+    const std::string& report_file = settings.timing_report;
 
     evoloco::Controller controller(robot, params);
-    if (const std::string a = cfg.get<std::string>("archive"); !a.empty()) {
-      const evoloco::archive_t archive = evoloco::load_archive(cfg.get_path("archive"));
-      controller.set_archive(archive);
+    if (const auto archive = evoloco::start_controller(controller, settings)) {
       std::fprintf(stderr, "evoloco-controller: archive %s (%s, %d cells) from %s\n",
-                   archive.archive_id.c_str(), archive.gait.c_str(), archive.num_cells, a.c_str());
-    }
-    if (cfg.get<bool>("control.auto_stand")) {
-      evoloco::policy_select_t stand{};
-      stand.command = evoloco::policy_select_t::COMMAND_STAND;
-      controller.request(stand);
+                   archive->archive_id.c_str(), archive->gait.c_str(), archive->num_cells,
+                   settings.archive_file.c_str());
     }
     evoloco::LcmBus bus(evoloco::bus_options(cfg));
     std::signal(SIGINT, [](int) { g_stop = 1; });
@@ -98,7 +41,7 @@ int main(int argc, char** argv) {
                  1.0 / params.dt_s, bus.url().c_str());
     evoloco::ControllerNode n(controller, bus, node);
     // After every big allocation (archive, buffers, histograms): mlockall then pins them all.
-    const evoloco::RealtimeReport rt_report = evoloco::apply_realtime(rt);
+    const evoloco::RealtimeReport rt_report = evoloco::apply_realtime(settings.realtime);
     std::fprintf(stderr, "evoloco-controller: real-time settings: %s\n",
                  rt_report.summary().c_str());
     const int rc = n.run(g_stop);

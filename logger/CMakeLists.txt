@@ -18,5 +18,5 @@ set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/run_info.cpp PROPERTIES 
 add_executable(evoloco-logger logger_main.cpp)
 target_link_libraries(evoloco-logger PRIVATE logger)
 add_executable(evoloco-log log_tool_main.cpp)
-target_link_libraries(evoloco-log PRIVATE logger controller)
+target_link_libraries(evoloco-log PRIVATE logger controller_log_producer)
 install(TARGETS evoloco-logger evoloco-log RUNTIME DESTINATION bin)
