@@ -7,7 +7,8 @@ evoloco_add_test(sample_stats_test SOURCES sample_stats_test.cpp LIBS timing LAB
 evoloco_add_test(cpu_load_test SOURCES cpu_load_test.cpp LIBS timing LABEL unit)
 evoloco_add_test(stack_probe_test SOURCES stack_probe_test.cpp LIBS timing LABEL unit)
 
-evoloco_add_test(timing_bench_test SOURCES timing_bench_test.cpp LIBS timing LABEL timing NETNS
+evoloco_add_test(timing_bench_test SOURCES timing_bench_test.cpp
+                 LIBS timing nlohmann_json::nlohmann_json LABEL timing NETNS
                  TIMEOUT 180)
 add_dependencies(timing_bench_test evoloco-simulator evoloco-controller evoloco-timing-bench)
 set_tests_properties(timing_bench_test PROPERTIES RUN_SERIAL TRUE)

@@ -7,6 +7,7 @@
 #include "tools/timing/timing_bench.h"
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 #include <unistd.h>
 
 #include <cmath>
@@ -112,10 +113,14 @@ TEST(TimingBench, ProgramPrintsTheTableAndWritesJson) {
   const std::string out = testing::read_text(dir.path() / "bench.log");
   EXPECT_NE(out.find("| mean rate (Hz) |"), std::string::npos) << out;
   EXPECT_NE(out.find("| figure | load 1 |"), std::string::npos) << out;
-  const std::string text = testing::read_text(json);
-  EXPECT_NE(text.find("\"name\": \"load 1\""), std::string::npos) << text;
-  EXPECT_NE(text.find("\"latency_us\": {\"count\": "), std::string::npos) << text;
-  EXPECT_NE(text.find("\"ok\": true"), std::string::npos) << text;
+  const auto doc = nlohmann::json::parse(testing::read_text(json));
+  ASSERT_EQ(doc.at("phases").size(), 1u) << doc.dump(2);
+  const auto& phase = doc.at("phases").at(0);
+  EXPECT_EQ(phase.at("name"), "load 1");
+  EXPECT_EQ(phase.at("ok"), true);
+  EXPECT_GT(phase.at("bus").at("latency_us").at("count").get<int64_t>(), 0) << phase.dump(2);
+  EXPECT_TRUE(phase.at("controller").at("rate_hz").is_number()) << phase.dump(2);
+  EXPECT_EQ(doc.at("duration_s"), 2);
 }
 
 TEST(TimingBench, ProgramNamesABadOption) {

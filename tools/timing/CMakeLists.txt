@@ -1,9 +1,9 @@
 # timing: the soft-real-time benchmark of the stack (evoloco-timing-bench) and its parts:
 # sample statistics, a CPU load generator, a bus probe, child processes.
 add_library(timing STATIC child_process.cpp cpu_load.cpp sample_stats.cpp stack_probe.cpp
-                          timing_bench.cpp)
+                          timing_bench.cpp timing_bench_options.cpp)
 target_include_directories(timing PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(timing PUBLIC core)
+target_link_libraries(timing PUBLIC core PRIVATE nlohmann_json::nlohmann_json)
 
 add_executable(evoloco-timing-bench timing_bench_main.cpp)
 target_link_libraries(evoloco-timing-bench PRIVATE timing)

@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include <evoloco/policy_select_t.hpp>
+#include <nlohmann/json.hpp>
 
 #include "core/timing/rate_loop.h"
 #include "tools/timing/child_process.h"
@@ -93,23 +94,12 @@ std::string fmt(double v, int precision = 0) {
   return o.str();
 }
 
-std::string json_string(const std::string& s) {
-  std::string out = "\"";
-  for (const char c : s) {
-    if (c == '"' || c == '\\') out += '\\';
-    if (c == '\n') {
-      out += "\\n";
-      continue;
-    }
-    out += c;
-  }
-  return out + "\"";
-}
-
-std::string json_number(double v) {
-  if (!std::isfinite(v)) return "null";
-  if (v == std::floor(v) && std::abs(v) < 1e15) return fmt(v, 0);
-  return fmt(v, 3);
+// A figure as the document records it: null when not finite, an integer when whole, else
+// rounded to 3 decimals (the precision of the measurements; the value fmt() prints).
+nlohmann::json json_number(double v) {
+  if (!std::isfinite(v)) return nullptr;
+  if (v == std::floor(v) && std::abs(v) < 1e15) return static_cast<int64_t>(v);
+  return std::stod(fmt(v, 3));
 }
 
 }  // namespace
@@ -452,73 +442,76 @@ std::string results_table(const std::vector<PhaseResult>& phases) {
 
 std::string results_json(const std::vector<PhaseResult>& phases, const std::string& command,
                          const BenchOptions& options) {
-  std::ostringstream o;
-  const auto stats = [&](const SampleStats& s) {
-    std::ostringstream t;
-    t << "{\"count\": " << s.count << ", \"mean\": " << json_number(s.mean)
-      << ", \"p50\": " << json_number(s.p50) << ", \"p99\": " << json_number(s.p99)
-      << ", \"max\": " << json_number(s.max) << "}";
-    return t.str();
+  using nlohmann::ordered_json;
+  const auto stats = [](const SampleStats& s) {
+    return ordered_json{{"count", s.count},
+                        {"mean", json_number(s.mean)},
+                        {"p50", json_number(s.p50)},
+                        {"p99", json_number(s.p99)},
+                        {"max", json_number(s.max)}};
   };
-  o << "{\n  \"command\": " << json_string(command)
-    << ",\n  \"machine\": " << json_string(machine_text())
-    << ",\n  \"duration_s\": " << json_number(options.duration_s)
-    << ",\n  \"warmup_s\": " << json_number(options.warmup_s)
-    << ",\n  \"archive\": " << json_string(options.archive) << ",\n  \"phases\": [";
-  for (size_t i = 0; i < phases.size(); ++i) {
-    const PhaseResult& p = phases[i];
-    o << (i ? "," : "") << "\n    {\n      \"name\": " << json_string(p.name)
-      << ",\n      \"load_workers\": " << p.load_workers
-      << ",\n      \"ok\": " << (p.ok() ? "true" : "false")
-      << ",\n      \"error\": " << json_string(p.error)
-      << ",\n      \"loadavg_start\": " << json_string(p.loadavg_start)
-      << ",\n      \"loadavg_end\": " << json_string(p.loadavg_end)
-      << ",\n      \"simulator_scheduling\": " << json_string(p.simulator_scheduling)
-      << ",\n      \"controller\": {";
-    bool first = true;
+  ordered_json doc = {{"command", command},
+                      {"machine", machine_text()},
+                      {"duration_s", json_number(options.duration_s)},
+                      {"warmup_s", json_number(options.warmup_s)},
+                      {"archive", options.archive},
+                      {"phases", ordered_json::array()}};
+  for (const PhaseResult& p : phases) {
+    ordered_json controller = ordered_json::object();
     for (const auto& [k, v] : p.controller) {
-      o << (first ? "" : ",") << "\n        " << json_string(k) << ": ";
       const double d = p.number(k);
       if (k.rfind("realtime.", 0) == 0 && k.find("_applied") == std::string::npos)
-        o << json_string(v);
+        controller[k] = v;
       else if (k.find("_applied") != std::string::npos)
-        o << (v == "1" ? "true" : "false");
+        controller[k] = v == "1";
       else if (std::isfinite(d))
-        o << json_number(d);
+        controller[k] = json_number(d);
       else
-        o << json_string(v);
-      first = false;
+        controller[k] = v;
     }
     const ProbeFigures& f = p.probe;
-    o << "\n      },\n      \"bus\": {\n        \"window_s\": " << json_number(f.window_s())
-      << ",\n        \"latency_us\": " << stats(p.latency_us)
-      << ",\n        \"command_period_us\": " << stats(p.command_period_us)
-      << ",\n        \"states\": " << f.states << ", \"commands\": " << f.commands
-      << ", \"statuses\": " << f.statuses << ",\n        \"states_missing\": " << f.states_missing
-      << ", \"commands_missing\": " << f.commands_missing << ", \"undecodable\": " << f.undecodable
-      << ",\n        \"states_answered\": " << f.states_answered
-      << ", \"unmatched_commands\": " << f.unmatched_commands
-      << ",\n        \"rejected_commands\": " << f.rejected_commands
-      << ", \"watchdog_states\": " << f.watchdog_states
-      << ", \"fallen_states\": " << f.fallen_states
-      << ",\n        \"watchdog_trips\": " << f.watchdog_trips << ", \"falls\": " << f.falls
-      << ", \"stale_faults\": " << f.stale_faults
-      << ", \"min_base_z_m\": " << json_number(f.states ? f.min_base_z_m : NAN) << ", \"drift_m\": "
-      << json_number(std::hypot(f.end_xy_m[0] - f.start_xy_m[0], f.end_xy_m[1] - f.start_xy_m[1]))
-      << ",\n        \"controller_faults\": " << f.faults
-      << ", \"fault_text\": " << json_string(f.fault_text)
-      << "\n      },\n      \"walked_m\": " << json_number(p.walked_m)
-      << ",\n      \"relay\": " << (p.relay ? "true" : "false")
-      << ", \"relay_exit\": " << p.relay_exit
-      << ", \"relay_summary\": " << json_string(p.relay_summary)
-      << ",\n      \"blackout_watchdog_ms\": " << json_number(p.blackout_watchdog_ms)
-      << ", \"blackout_stale_ms\": " << json_number(p.blackout_stale_ms)
-      << ", \"stood_again\": " << (p.stood_again ? "true" : "false")
-      << ",\n      \"controller_exit\": " << p.controller_exit
-      << ", \"simulator_exit\": " << p.simulator_exit << "\n    }";
+    const ordered_json bus = {{"window_s", json_number(f.window_s())},
+                              {"latency_us", stats(p.latency_us)},
+                              {"command_period_us", stats(p.command_period_us)},
+                              {"states", f.states},
+                              {"commands", f.commands},
+                              {"statuses", f.statuses},
+                              {"states_missing", f.states_missing},
+                              {"commands_missing", f.commands_missing},
+                              {"undecodable", f.undecodable},
+                              {"states_answered", f.states_answered},
+                              {"unmatched_commands", f.unmatched_commands},
+                              {"rejected_commands", f.rejected_commands},
+                              {"watchdog_states", f.watchdog_states},
+                              {"fallen_states", f.fallen_states},
+                              {"watchdog_trips", f.watchdog_trips},
+                              {"falls", f.falls},
+                              {"stale_faults", f.stale_faults},
+                              {"min_base_z_m", json_number(f.states ? f.min_base_z_m : NAN)},
+                              {"drift_m", json_number(std::hypot(f.end_xy_m[0] - f.start_xy_m[0],
+                                                                 f.end_xy_m[1] - f.start_xy_m[1]))},
+                              {"controller_faults", f.faults},
+                              {"fault_text", f.fault_text}};
+    doc["phases"].push_back({{"name", p.name},
+                             {"load_workers", p.load_workers},
+                             {"ok", p.ok()},
+                             {"error", p.error},
+                             {"loadavg_start", p.loadavg_start},
+                             {"loadavg_end", p.loadavg_end},
+                             {"simulator_scheduling", p.simulator_scheduling},
+                             {"controller", controller},
+                             {"bus", bus},
+                             {"walked_m", json_number(p.walked_m)},
+                             {"relay", p.relay},
+                             {"relay_exit", p.relay_exit},
+                             {"relay_summary", p.relay_summary},
+                             {"blackout_watchdog_ms", json_number(p.blackout_watchdog_ms)},
+                             {"blackout_stale_ms", json_number(p.blackout_stale_ms)},
+                             {"stood_again", p.stood_again},
+                             {"controller_exit", p.controller_exit},
+                             {"simulator_exit", p.simulator_exit}});
   }
-  o << "\n  ]\n}\n";
-  return o.str();
+  return doc.dump(2) + "\n";
 }
 
 }  // namespace evoloco

@@ -1,4 +1,5 @@
-evoloco_add_test(evolver_process_test SOURCES evolver_process_test.cpp LIBS core LABEL integration
+evoloco_add_test(evolver_process_test SOURCES evolver_process_test.cpp
+                 LIBS core nlohmann_json::nlohmann_json LABEL integration
                  NETNS TIMEOUT 300)
 # The evolver process with --evaluator batched / scalar (spawns evoloco-evolver; no LCM).
 evoloco_add_test(evolver_evaluator_option_test SOURCES evolver_evaluator_option_test.cpp

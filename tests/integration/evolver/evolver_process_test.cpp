@@ -3,6 +3,7 @@
 // byte archive.lcmbin, the output folder is complete, --resume continues to the same archive
 // as an uninterrupted run, and bad options are named.
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 #include <evoloco/archive_t.hpp>
 #include <evoloco/evolver_progress_t.hpp>
 
@@ -111,11 +112,16 @@ TEST(EvolverProcess, PublishesAndWritesTheSameArchive) {
     ++replayed;
   }
   EXPECT_GT(replayed, 10);
-  const std::string summary = read_file(out / "summary.json");
-  for (const char* key : {"\"gait\"", "\"seed\"", "\"threads\"", "\"evaluations\"", "\"steps\"",
-                          "\"wall_s\"", "\"steps_per_s\"", "\"coverage\"", "\"qd_score\"",
-                          "\"best_distance\"", "\"median_distance\""}) {
-    EXPECT_NE(summary.find(key), std::string::npos) << key;
+  const auto summary = nlohmann::json::parse(read_file(out / "summary.json"));
+  EXPECT_EQ(summary.at("gait"), a.gait);
+  EXPECT_EQ(summary.at("archive_id"), a.archive_id);
+  EXPECT_EQ(summary.at("coverage").get<int>(), replayed);
+  EXPECT_EQ(summary.at("num_cells").get<int>(), a.num_cells);
+  EXPECT_EQ(summary.at("evaluations").get<int64_t>(), a.evaluations);
+  EXPECT_EQ(summary.at("steps").get<int64_t>(), a.steps);
+  for (const char* key : {"seed", "threads", "wall_s", "steps_per_s", "qd_score", "best_distance",
+                          "median_distance"}) {
+    EXPECT_TRUE(summary.at(key).is_number()) << key;
   }
 }
 
