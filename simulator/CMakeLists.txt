@@ -3,7 +3,8 @@ add_library(simulator STATIC
   ode_world.cpp
   simulator.cpp
   simulator_options.cpp
-  sim_node.cpp)
+  sim_node.cpp
+  sim_bench.cpp)
 target_include_directories(simulator PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(simulator PUBLIC core PkgConfig::ODE urdfdom::urdfdom_model)
 

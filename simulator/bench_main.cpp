@@ -4,78 +4,12 @@
 // reference evaluator, one thread) for the paper's comparison.
 #include <chrono>
 #include <cstdio>
-#include <random>
 #include <thread>
 #include <vector>
 
-#include "core/srbd/episode.h"
-
 #include "core/config/config.h"
+#include "simulator/sim_bench.h"
 #include "simulator/simulator_options.h"
-
-namespace {
-
-struct Figures {
-  double steps_per_s = 0;
-  double final_height_m = 0;
-};
-
-// Stands the robot under joint PD for `steps` physics steps (one command per step, as the
-// in-process tracking tool does) and times it.
-Figures run(const evoloco::RobotModel& robot, const evoloco::SimulatorParams& params, int steps,
-            double kp, double kd) {
-  evoloco::Simulator sim(robot, params);
-  sim.reset();
-  evoloco::joint_command_t cmd;
-  const int n = robot.num_joints();
-  cmd.num_joints = n;
-  cmd.mode = evoloco::joint_command_t::MODE_IMPEDANCE;
-  cmd.tau_ff.assign(n, 0.0);
-  cmd.q_des.assign(robot.nominal_q().data(), robot.nominal_q().data() + n);
-  cmd.qd_des.assign(n, 0.0);
-  cmd.kp.assign(n, kp);
-  cmd.kd.assign(n, kd);
-  const auto t0 = std::chrono::steady_clock::now();
-  for (int k = 0; k < steps; ++k) {
-    cmd.seq = k;
-    cmd.state_seq = sim.seq();
-    sim.set_command(cmd);
-    sim.step();
-  }
-  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  return {steps / s, sim.state().base_pos_world[2]};
-}
-
-// SRBD episodes of random policies (weights uniform in [-0.1, 0.1], seeded), one thread.
-struct SrbdFigures {
-  double episodes_per_s = 0;
-  double steps_per_s = 0;
-  double dt_s = 0;
-};
-
-SrbdFigures run_srbd(const evoloco::RobotModel& robot, int episodes, unsigned seed) {
-  using namespace evoloco;
-  const SrbdModel model(SrbdModelParameters::from_robot(robot.srbd_parameters(), SrbdOptions{}),
-                        Gait::trot());
-  const PolicyRunner runner(model, ForceMapping{});
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<float> weight(-0.1f, 0.1f);
-  std::vector<std::vector<float>> params(episodes);
-  for (auto& p : params) {
-    p.resize(runner.shape().num_params());
-    for (float& w : p) w = weight(rng);
-  }
-  const EpisodeRules rules;  // 1000 steps of 0.01 s, violations penalised (no early end)
-  const FitnessWeights weights;
-  int64_t steps = 0;
-  const auto t0 = std::chrono::steady_clock::now();
-  for (const auto& p : params) steps += run_episode(runner, p, rules, weights, 180).steps;
-  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  return {static_cast<double>(steps) / rules.steps / s, static_cast<double>(steps) / s,
-          model.parameters().options.dt_s};
-}
-
-}  // namespace
 
 int main(int argc, char** argv) {
   using namespace evoloco;
@@ -84,25 +18,7 @@ int main(int argc, char** argv) {
                "Times the ODE robot standing under joint PD with both ODE steppers.",
                "config/simulator.ini");
     add_simulator_options(cfg.options());
-    cfg.options().add_options()("bench.seconds", po::value<double>()->default_value(10.0, "10.0"),
-                                "s of simulated time per stepper")(
-        "bench.repeats", po::value<int>()->default_value(3), "runs per stepper (best is kept)")(
-        "bench.kp", po::value<double>()->default_value(200.0, "200.0"), "N m/rad")(
-        "bench.kd", po::value<double>()->default_value(4.0, "4.0"), "N m s/rad")(
-        "bench.srbd_episodes", po::value<int>()->default_value(2000),
-        "SRBD episodes timed for the comparison (0: skip)")(
-        "bench.seed", po::value<unsigned>()->default_value(1), "seed of the SRBD policies")(
-        "bench.threads", po::value<int>()->default_value(2),
-        "also time this many threads at once, one world / model each (1: skip)");
-    // The process's own options may be in the shared INI file: accept and ignore them.
-    cfg.options().add_options()("sim.mode", po::value<std::string>(), "")(
-        "sim.publish_every", po::value<int>(), "")("sim.duration", po::value<double>(), "")(
-        "sim.report_period", po::value<double>(), "")("lockstep.timeout_ms", po::value<int>(), "")(
-        "lockstep.on_timeout", po::value<std::string>(), "")(
-        "lockstep.resend_ms", po::value<int>(), "")("push.force", po::value<std::string>(), "")(
-        "push.duration", po::value<double>(), "")("push.at", po::value<double>(), "")(
-        "realtime.fifo_priority", po::value<int>(), "")("lcm.url", po::value<std::string>(), "")(
-        "lcm.channel_suffix", po::value<std::string>(), "");
+    add_sim_bench_options(cfg.options());
     if (!cfg.parse(argc, argv)) return 0;
     SimulatorParams params = simulator_params(cfg);
     const RobotModel robot = load_robot(cfg);
@@ -120,9 +36,9 @@ int main(int argc, char** argv) {
     double full_body_eps = 0;  // 10-second episodes/s with the configured stepper
     for (const Stepper stepper : {Stepper::kStep, Stepper::kQuickStep}) {
       params.world.stepper = stepper;
-      Figures best;
+      SimBenchFigures best;
       for (int r = 0; r < repeats; ++r) {
-        const Figures f = run(robot, params, steps, kp, kd);
+        const SimBenchFigures f = run_standing(robot, params, steps, kp, kd);
         if (f.steps_per_s > best.steps_per_s) best = f;
       }
       char name[64];
@@ -140,7 +56,8 @@ int main(int argc, char** argv) {
     }
     const int srbd_episodes = cfg.get_in_range<int>("bench.srbd_episodes", 0, 10'000'000);
     if (srbd_episodes > 0) {
-      const SrbdFigures srbd = run_srbd(robot, srbd_episodes, cfg.get<unsigned>("bench.seed"));
+      const SrbdBenchFigures srbd =
+          run_srbd_episodes(robot, srbd_episodes, cfg.get<unsigned>("bench.seed"));
       std::printf(
           "\n10-second episodes per second, one thread (paper: 45,504 SRBD vs 11.3 full body)\n");
       std::printf("  full body (ODE, %s, dt %.4f s)   %10.2f episodes/s\n",
@@ -163,10 +80,11 @@ int main(int argc, char** argv) {
         return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       };
       SimulatorParams chosen = simulator_params(cfg);
-      const double body_s = timed([&](int) { run(robot, chosen, steps, kp, kd); });
+      const double body_s = timed([&](int) { run_standing(robot, chosen, steps, kp, kd); });
       const int per_thread = std::max(1, srbd_episodes / threads);
       const double srbd_s = timed([&](int t) {
-        run_srbd(robot, per_thread, cfg.get<unsigned>("bench.seed") + static_cast<unsigned>(t));
+        run_srbd_episodes(robot, per_thread,
+                          cfg.get<unsigned>("bench.seed") + static_cast<unsigned>(t));
       });
       const double body_eps = threads * steps / (10.0 / params.world.dt_s) / body_s;
       const double srbd_eps = static_cast<double>(threads) * per_thread / srbd_s;

@@ -12,6 +12,7 @@
 #include <fstream>
 #include <iostream>
 #include <sstream>
+#include <string>
 
 #include <lcm/lcm-cpp.hpp>
 #include <nlohmann/json.hpp>
@@ -19,48 +20,17 @@
 #include "core/config/config.h"
 #include "core/timing/realtime.h"
 #include "core/transport/lcm_bus.h"
+#include "tools/faults/fault_bench.h"
 #include "tools/faults/kill_matrix.h"
 #include "tools/timing/timing_bench.h"
 
-namespace {
-
-std::string num(double v) {
-  std::ostringstream o;
-  o << v;
-  return o.str();
-}
-
-}  // namespace
-
 int main(int argc, char** argv) {
   return evoloco::run_main("evoloco-fault-bench", [&] {
-    namespace po = evoloco::po;
     evoloco::Config cfg("evoloco-fault-bench",
                         "the stack in real time under network faults (--network: loss, delay, "
                         "blackout through evoloco-lcm-relay) and process death (--kill: kill -9 "
                         "of each process under evoloco-launch). Run it inside scripts/netns-run.");
-    cfg.options().add_options()("network", po::value<bool>()->default_value(true),
-                                "run the network fault matrix")(
-        "kill", po::value<bool>()->default_value(true), "run the kill matrix")(
-        "archive", po::value<std::string>()->default_value("out/demo/archive.lcmbin"),
-        "archive to walk (the kill matrix needs it; without it the network matrix only stands)")(
-        "duration-s", po::value<double>()->default_value(10), "s measured per network phase")(
-        "warmup-s", po::value<double>()->default_value(3), "s after the first state (stand-up)")(
-        "losses", po::value<std::string>()->default_value("1 5 20"), "% loss per phase")(
-        "delays", po::value<std::string>()->default_value("2 5 10"), "ms one-way delay per phase")(
-        "standing", po::value<bool>()->default_value(true), "network phases standing")(
-        "walking", po::value<bool>()->default_value(true), "network phases walking")(
-        "blackout-ms", po::value<double>()->default_value(50), "blackout while walking (0: none)")(
-        "seed", po::value<uint64_t>()->default_value(1), "relay seed")(
-        "fifo-priority", po::value<int>()->default_value(80),
-        "SCHED_FIFO priority of simulator, controller, relay (0: none)")(
-        "walk-s", po::value<double>()->default_value(2), "kill matrix: s walked before each kill")(
-        "simulator-args", po::value<std::string>()->default_value(""),
-        "network matrix: extra simulator options, e.g. \"--safety.max_state_age 30\"")(
-        "json", po::value<std::string>()->default_value("out/faults/faults.json"),
-        "JSON file of the results")(
-        "lcm.url", po::value<std::string>()->default_value(evoloco::kDefaultLcmUrl),
-        "LCM URL of the control side");
+    evoloco::add_fault_bench_options(cfg.options());
     if (!cfg.parse(argc, argv)) return 0;
     const bool network = cfg.get<bool>("network"), kill = cfg.get<bool>("kill");
     if (!network && !kill) cfg.fail("network", "and --kill are both false: nothing to run");
@@ -106,54 +76,8 @@ int main(int argc, char** argv) {
       }
       o.headings_deg = {0, 90, 180, -90};
       o.heading_s = 5;
-      const std::string seed = std::to_string(cfg.get<uint64_t>("seed"));
-      struct Phase {
-        std::string name;
-        std::vector<std::string> args;
-        bool walk;
-        double blackout_at_s = -1;
-      };
-      std::vector<Phase> phases;
-      std::vector<bool> modes;
-      if (cfg.get<bool>("standing")) modes.push_back(false);
-      if (cfg.get<bool>("walking") && !archive.empty()) modes.push_back(true);
-      for (const bool walk : modes) {
-        const std::string how = walk ? "walk" : "stand";
-        phases.push_back({how + ", relay only", {"--seed", seed}, walk});
-        for (const double l : cfg.get_numbers("losses"))
-          phases.push_back(
-              {how + ", loss " + num(l) + " %", {"--loss-pct", num(l), "--seed", seed}, walk});
-        for (const double d : cfg.get_numbers("delays"))
-          phases.push_back(
-              {how + ", delay " + num(d) + " ms", {"--delay-ms", num(d), "--seed", seed}, walk});
-      }
-      const double blackout_ms = cfg.get_in_range<double>("blackout-ms", 0, 10'000);
-      if (blackout_ms > 0 && !archive.empty()) {
-        phases.push_back({"walk, blackout " + num(blackout_ms) + " ms",
-                          {"--blackout-ms", num(blackout_ms), "--seed", seed},
-                          true,
-                          o.duration_s / 3});
-      }
-      std::vector<evoloco::PhaseResult> results;
-      for (const Phase& p : phases) {
-        evoloco::BenchOptions po = o;
-        po.relay_args = p.args;
-        po.archive = p.walk ? archive : "";
-        po.blackout_at_s = p.blackout_at_s;
-        std::fprintf(stderr, "evoloco-fault-bench: %s (%.0f s + %.0f s warm-up)...\n",
-                     p.name.c_str(), po.duration_s, po.warmup_s);
-        results.push_back(evoloco::run_phase(po, p.name, 0));
-        if (!results.back().ok()) {
-          ok = false;
-          std::fprintf(stderr, "evoloco-fault-bench: %s failed: %s\n", p.name.c_str(),
-                       results.back().error.c_str());
-        }
-      }
-      std::cout << "## network faults (impaired: ROBOT_STATE and ROBOT_COMMAND)\n\n"
-                << evoloco::results_table(results) << "\n"
-                << std::flush;
-      out["network"] = nlohmann::json::parse(
-          evoloco::results_json(results, command, o));  // the timing bench's document
+      out["network"] = evoloco::run_network_matrix(
+          o, evoloco::network_phases(cfg, !archive.empty(), o.duration_s), archive, command, ok);
     }
 
     if (kill) {
@@ -176,28 +100,7 @@ int main(int argc, char** argv) {
       std::cout << "## kill matrix (kill -9 while walking; load " << evoloco::read_loadavg()
                 << ")\n\n"
                 << evoloco::kill_table(run) << std::flush;
-      nlohmann::json rows = nlohmann::json::array();
-      for (const auto& r : run.results) {
-        rows.push_back({{"target", r.target},
-                        {"killed", r.killed},
-                        {"detected_by", r.detected_by},
-                        {"detect_ms", r.detect_ms},
-                        {"restarted", r.restarted},
-                        {"restart_ms", r.restart_ms},
-                        {"walked_again", r.walked_again},
-                        {"unexpected_watchdog_ms", r.unexpected_watchdog_ms},
-                        {"unexpected_stale_ms", r.unexpected_stale_ms},
-                        {"log_file", r.log_file},
-                        {"log_events", r.log_events},
-                        {"log_valid_bytes", r.log_valid_bytes},
-                        {"log_file_bytes", r.log_file_bytes},
-                        {"log_error", r.log_error},
-                        {"children_exited", r.children_exited},
-                        {"children_exit_ms", r.children_exit_ms},
-                        {"children_status", r.children_status},
-                        {"error", r.error}});
-      }
-      out["kill"] = {{"error", run.error}, {"results", rows}, {"loadavg", evoloco::read_loadavg()}};
+      out["kill"] = evoloco::kill_json(run);
     }
     std::filesystem::create_directories(json.parent_path());
     std::ofstream(json) << out.dump(2) << "\n";
