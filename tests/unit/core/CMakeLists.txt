@@ -13,3 +13,4 @@ evoloco_add_test(message_codec_test SOURCES transport/message_codec_test.cpp
                  LIBS core logger_test_samples LABEL unit)
 evoloco_add_test(message_auth_test SOURCES security/message_auth_test.cpp
                  LIBS core logger_test_samples LABEL unit)
+evoloco_add_test(rate_loop_test SOURCES timing/rate_loop_test.cpp LIBS core LABEL unit)
