@@ -68,9 +68,7 @@ class Controller {
   // a walk without an archive or to an empty cell.
   bool request(const policy_select_t& request);
 
-  // One control tick with the newest state. The controller's clock advances one period
-  // (params().dt_s) per tick, not with the wall clock, so a logged run replays tick for tick;
-  // the command carries the state's utime.
+  // One control tick with the newest state; the controller's clock advances dt_s per tick.
   const joint_command_t& tick(const robot_state_t& state);
   // The last command again with a new seq (lockstep: the robot re-sent the state it answers).
   const joint_command_t& resend();
