@@ -21,12 +21,12 @@ struct BoxQpResult {
   bool converged = false;
 };
 
-// x: in/out; on entry a guess (it is clamped into the box first).
+/// x: in/out; on entry a guess (it is clamped into the box first).
 inline BoxQpResult solve_box_qp(const QpMatrix& G, const QpVector& g, const QpVector& lo,
                                 const QpVector& hi, QpVector& x, int max_iterations = 100) {
   const int n = static_cast<int>(g.size());
   x = x.cwiseMax(lo).cwiseMin(hi);
-  // active(i): -1 at lower bound, +1 at upper bound, 0 free.
+  /// active(i): -1 at lower bound, +1 at upper bound, 0 free.
   Eigen::Matrix<int, Eigen::Dynamic, 1, 0, kMaxQpVariables, 1> active(n);
   active.setZero();
   for (int i = 0; i < n; ++i) {
@@ -59,7 +59,7 @@ inline BoxQpResult solve_box_qp(const QpMatrix& G, const QpVector& g, const QpVe
       for (int a = 0; a < nf; ++a) p[free_idx[a]] = pf[a];
     }
     if (p.lpNorm<Eigen::Infinity>() < 1e-12) {
-      // Stationary on the free set: release the bound whose multiplier has the wrong sign.
+      /// Stationary on the free set: release the bound whose multiplier has the wrong sign.
       int worst = -1;
       double worst_value = -1e-12;
       for (int i = 0; i < n; ++i) {
@@ -76,7 +76,7 @@ inline BoxQpResult solve_box_qp(const QpMatrix& G, const QpVector& g, const QpVe
       active[worst] = 0;
       continue;
     }
-    // Longest step along p that stays in the box.
+    /// Longest step along p that stays in the box.
     double alpha = 1.0;
     int blocking = -1;
     for (int i = 0; i < n; ++i) {

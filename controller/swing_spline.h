@@ -8,18 +8,18 @@ namespace evoloco {
 
 struct SwingSample {
   Eigen::Vector3d pos_world;
-  Eigen::Vector3d vel_world;  // m/s
-  Eigen::Vector3d acc_world;  // m/s^2
+  Eigen::Vector3d vel_world;  ///< m/s
+  Eigen::Vector3d acc_world;  ///< m/s^2
 };
 
 class SwingSpline {
  public:
   SwingSpline() = default;
-  // duration_s > 0; clearance_m is the height of the apex above the straight line.
+  /// duration_s > 0; clearance_m is the height of the apex above the straight line.
   SwingSpline(const Eigen::Vector3d& liftoff_world, const Eigen::Vector3d& touchdown_world,
               double duration_s, double clearance_m);
 
-  // t_s from lift-off; clamped to [0, duration].
+  /// t_s from lift-off; clamped to [0, duration].
   SwingSample sample(double t_s) const;
   double duration_s() const { return duration_s_; }
   const Eigen::Vector3d& touchdown_world() const { return p1_; }

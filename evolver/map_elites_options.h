@@ -6,7 +6,7 @@
 namespace evoloco {
 
 void add_map_elites_options(po::options_description& options);
-// Reads and checks the keys; errors name key, value and origin.
+/// Reads and checks the keys; errors name key, value and origin.
 MapElitesSettings map_elites_settings(const Config& config);
 
 }  // namespace evoloco

@@ -22,7 +22,7 @@ struct ProgressRow {
 
 class ProgressCsv {
  public:
-  // append: keep existing rows (a resumed run).
+  /// append: keep existing rows (a resumed run).
   ProgressCsv(const std::filesystem::path& path, bool append);
   ~ProgressCsv();
   ProgressCsv(const ProgressCsv&) = delete;
@@ -36,14 +36,14 @@ class ProgressCsv {
 struct Summary {
   std::string gait;
   uint64_t seed = 0;
-  int threads = 1;  // per rank
+  int threads = 1;  ///< per rank
   int ranks = 1;
-  CommStats comm;  // the root's
+  CommStats comm;  ///< the root's
   RunCounters counters;
   int coverage = 0, num_cells = 0;
   double qd_score = 0, best_fitness = 0, best_distance = 0, median_distance = 0;
-  int cells_over_1m = 0;    // elites that ended at least 1 m from the start
-  int robust_episodes = 1;  // K, SRBD episodes per genome evaluation ([robust])
+  int cells_over_1m = 0;    ///< elites that ended at least 1 m from the start
+  int robust_episodes = 1;  ///< K, SRBD episodes per genome evaluation ([robust])
   std::string archive_id;
   bool resumed = false;
 };

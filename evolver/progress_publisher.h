@@ -18,13 +18,13 @@ namespace evoloco {
 class ProgressPublisher {
  public:
   ProgressPublisher(const BusOptions& bus, double progress_hz = 4.0, double archive_hz = 1.0);
-  ~ProgressPublisher();  // finish()es
+  ~ProgressPublisher();  ///< finish()es
   ProgressPublisher(const ProgressPublisher&) = delete;
   ProgressPublisher& operator=(const ProgressPublisher&) = delete;
 
   void set_progress(const evolver_progress_t& progress);
   void set_archive(std::shared_ptr<const archive_t> archive);
-  // Publishes the latest progress and archive once more and stops the thread.
+  /// Publishes the latest progress and archive once more and stops the thread.
   void finish();
 
   int64_t progress_published() const;

@@ -9,9 +9,9 @@
 
 namespace evoloco {
 
-// Ziggurat tables (Doornik 2005, "An improved ziggurat method to generate normal random
-// samples"; 128 blocks, R = 3.442619855899, V = 9.91256303526217e-3). x[i]: the right edge of
-// block i; ratio[i] = x[i + 1] / x[i].
+/// Ziggurat tables (Doornik 2005, "An improved ziggurat method to generate normal random
+/// samples"; 128 blocks, R = 3.442619855899, V = 9.91256303526217e-3). x[i]: the right edge of
+/// block i; ratio[i] = x[i + 1] / x[i].
 struct ZigguratTables {
   static constexpr int kBlocks = 128;
   static constexpr double kR = 3.442619855899;
@@ -20,7 +20,7 @@ struct ZigguratTables {
   std::array<double, kBlocks> ratio{};
   ZigguratTables() {
     double f = std::exp(-0.5 * kR * kR);
-    x[0] = kV / f;  // the bottom block (with the tail) as a box of the same area
+    x[0] = kV / f;  ///< the bottom block (with the tail) as a box of the same area
     x[1] = kR;
     x[kBlocks] = 0;
     for (int i = 2; i < kBlocks; ++i) {
@@ -47,7 +47,7 @@ class Rng {
   explicit Rng(uint64_t seed) {
     for (auto& s : s_) s = splitmix64(seed);
   }
-  // The stream of one individual of one generation.
+  /// The stream of one individual of one generation.
   static Rng stream(uint64_t seed, uint64_t generation, uint64_t index) {
     uint64_t x = seed;
     uint64_t a = splitmix64(x) ^ (generation * 0xd1b54a32d192ed03ull);
@@ -66,21 +66,21 @@ class Rng {
     s_[3] = rotl(s_[3], 45);
     return result;
   }
-  // [0, 1) with 53 random bits.
+  /// [0, 1) with 53 random bits.
   double uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
   double uniform(double lo, double hi) { return lo + (hi - lo) * uniform(); }
-  // [0, n)
+  /// [0, n)
   uint64_t below(uint64_t n) {
     return static_cast<uint64_t>(uniform() * static_cast<double>(n)) % n;
   }
-  // Standard normal (Box-Muller). Both values of a pair are used: the mutation draws one
-  // normal per parameter, and log/cos/sin were as costly as the batched episodes.
+  /// Standard normal (Box-Muller). Both values of a pair are used: the mutation draws one
+  /// normal per parameter, and log/cos/sin were as costly as the batched episodes.
   double normal() {
     if (has_spare_) {
       has_spare_ = false;
       return spare_;
     }
-    const double u1 = 1.0 - uniform();  // (0, 1]
+    const double u1 = 1.0 - uniform();  ///< (0, 1]
     const double u2 = uniform();
     const double r = std::sqrt(-2.0 * std::log(u1));
     const double a = 2.0 * std::numbers::pi * u2;
@@ -88,15 +88,15 @@ class Rng {
     has_spare_ = true;
     return r * std::cos(a);
   }
-  // Standard normal by the ziggurat (exact; one 64-bit draw and a table compare for 98.8% of
-  // the values, exp/log only in the wedges and the tail): about 15x cheaper than normal(),
-  // which made make_batch cost a fifth of the evolver's time. The mutation uses it.
+  /// Standard normal by the ziggurat (exact; one 64-bit draw and a table compare for 98.8% of
+  /// the values, exp/log only in the wedges and the tail): about 15x cheaper than normal(),
+  /// which made make_batch cost a fifth of the evolver's time. The mutation uses it.
   double normal_zig() {
     const ZigguratTables& t = ZigguratTables::get();
     for (;;) {
       const uint64_t bits = next();
-      const double u = 2.0 * (static_cast<double>(bits >> 11) * 0x1.0p-53) - 1.0;  // [-1, 1)
-      const int i = static_cast<int>(bits & 0x7f);  // low bits: the block
+      const double u = 2.0 * (static_cast<double>(bits >> 11) * 0x1.0p-53) - 1.0;  ///< [-1, 1)
+      const int i = static_cast<int>(bits & 0x7f);  ///< low bits: the block
       if (std::fabs(u) < t.ratio[i]) return u * t.x[i];
       if (i == 0) return zig_tail(u < 0);
       const double x = u * t.x[i];
@@ -110,7 +110,7 @@ class Rng {
   double zig_tail(bool negative) {
     double x, y;
     do {
-      x = std::log(1.0 - uniform()) / ZigguratTables::kR;  // 1 - uniform() is in (0, 1]
+      x = std::log(1.0 - uniform()) / ZigguratTables::kR;  ///< 1 - uniform() is in (0, 1]
       y = std::log(1.0 - uniform());
     } while (-2 * y < x * x);
     return negative ? x - ZigguratTables::kR : ZigguratTables::kR - x;

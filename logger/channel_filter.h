@@ -11,7 +11,7 @@ namespace evoloco {
 
 class ChannelFilter {
  public:
-  // Throws std::invalid_argument naming the bad regex.
+  /// Throws std::invalid_argument naming the bad regex.
   explicit ChannelFilter(const std::string& include = ".*", const std::string& exclude = "");
   bool accepts(const std::string& channel) const;
   const std::string& include() const { return include_text_; }

@@ -22,18 +22,18 @@ struct ExportOptions {
 };
 
 struct ExportResult {
-  std::map<std::filesystem::path, int64_t> files;   // CSV written -> data rows
-  std::map<std::string, int64_t> unknown_channels;  // channel -> messages of foreign types
-  std::map<std::string, int64_t> undecodable;       // channel -> payloads that did not decode
-  std::vector<std::string> warnings;                // first undecodable payload per channel
-  std::optional<std::string> error;                 // where the log is truncated or corrupt
+  std::map<std::filesystem::path, int64_t> files;   ///< CSV written -> data rows
+  std::map<std::string, int64_t> unknown_channels;  ///< channel -> messages of foreign types
+  std::map<std::string, int64_t> undecodable;       ///< channel -> payloads that did not decode
+  std::vector<std::string> warnings;                ///< first undecodable payload per channel
+  std::optional<std::string> error;                 ///< where the log is truncated or corrupt
 };
 
 ExportResult export_csv(const std::filesystem::path& log, const ExportOptions& options);
 
-// The CSV file name for a channel: characters outside [A-Za-z0-9_.-] become '_'.
+/// The CSV file name for a channel: characters outside [A-Za-z0-9_.-] become '_'.
 std::string csv_file_stem(const std::string& channel);
-// Quotes a CSV field when it holds a comma, quote or line break (RFC 4180).
+/// Quotes a CSV field when it holds a comma, quote or line break (RFC 4180).
 std::string csv_escape(const std::string& field);
 
 }  // namespace evoloco

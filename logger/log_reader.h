@@ -28,32 +28,32 @@ class LogError : public std::runtime_error {
 
 struct LogEventView {
   int64_t eventnum;
-  int64_t timestamp_us;  // receive time
+  int64_t timestamp_us;  ///< receive time
   std::string channel;
-  std::span<const uint8_t> data;  // valid until the next call to next()
-  int64_t offset;                 // byte offset of the event's sync word in the file
+  std::span<const uint8_t> data;  ///< valid until the next call to next()
+  int64_t offset;                 ///< byte offset of the event's sync word in the file
 };
 
 class LogReader {
  public:
-  // Throws LogError naming the file when it cannot be opened.
+  /// Throws LogError naming the file when it cannot be opened.
   explicit LogReader(std::filesystem::path path);
   LogReader(const LogReader&) = delete;
   LogReader& operator=(const LogReader&) = delete;
   ~LogReader();
 
-  // The next complete event; nullopt at the end of the file or at the first bad event (then
-  // error() says what and where).
+  /// The next complete event; nullopt at the end of the file or at the first bad event (then
+  /// error() says what and where).
   std::optional<LogEventView> next();
 
-  // "FILE: byte offset N: WHAT" for a truncated or corrupt log; nullopt for a clean end.
+  /// "FILE: byte offset N: WHAT" for a truncated or corrupt log; nullopt for a clean end.
   const std::optional<std::string>& error() const { return error_; }
-  // Bytes of the file that hold complete, valid events (the offset where reading stopped).
+  /// Bytes of the file that hold complete, valid events (the offset where reading stopped).
   int64_t valid_bytes() const { return offset_; }
   int64_t file_size() const { return file_size_; }
   const std::filesystem::path& path() const { return path_; }
 
-  // Largest event fields accepted; a larger length means a corrupt header.
+  /// Largest event fields accepted; a larger length means a corrupt header.
   static constexpr int32_t kMaxChannelLength = 1024;
 
  private:

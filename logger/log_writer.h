@@ -19,22 +19,22 @@ namespace evoloco {
 struct LogWriterOptions {
   std::filesystem::path dir;
   std::string name = "evoloco";  // file name stem
-  int64_t rotate_bytes = 0;      // start a new file before exceeding this size; 0: never
-  bool fsync = false;            // fsync on every flush (survives power loss, costs latency)
+  int64_t rotate_bytes = 0;      ///< start a new file before exceeding this size; 0: never
+  bool fsync = false;            ///< fsync on every flush (survives power loss, costs latency)
 };
 
 class LogWriter {
  public:
-  // Creates the directory if needed and opens the first file. Throws std::runtime_error naming
-  // the file when it exists already or cannot be written.
+  /// Creates the directory if needed and opens the first file. Throws std::runtime_error naming
+  /// the file when it exists already or cannot be written.
   LogWriter(LogWriterOptions options, run_info_t run_info);
   ~LogWriter();
   LogWriter(const LogWriter&) = delete;
   LogWriter& operator=(const LogWriter&) = delete;
 
   void write(const std::string& channel, std::span<const uint8_t> data, int64_t utime);
-  // Replaces the run description: written now into the current file and at the start of
-  // every later file.
+  /// Replaces the run description: written now into the current file and at the start of
+  /// every later file.
   void update_run_info(const run_info_t& run_info);
   void flush();
 

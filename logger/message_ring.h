@@ -20,16 +20,16 @@ class MessageRing {
  public:
   struct Message {
     std::string channel;
-    std::vector<uint8_t> data;  // size = payload size; capacity preallocated
+    std::vector<uint8_t> data;  ///< size = payload size; capacity preallocated
     int64_t recv_utime = 0;
   };
 
   MessageRing(size_t slots, size_t slot_bytes);
 
-  // Producer side. False when the ring is full (the message is not stored).
+  /// Producer side. False when the ring is full (the message is not stored).
   bool try_push(const std::string& channel, std::span<const uint8_t> data, int64_t recv_utime);
 
-  // Consumer side: the oldest message, nullptr when empty; pop() releases it.
+  /// Consumer side: the oldest message, nullptr when empty; pop() releases it.
   const Message* front() const;
   void pop();
 
@@ -38,9 +38,9 @@ class MessageRing {
 
  private:
   std::vector<Message> slots_;
-  // Monotonic counters; slot = counter % capacity. Each on its own cache line.
-  alignas(64) std::atomic<uint64_t> head_{0};  // next slot to fill (producer)
-  alignas(64) std::atomic<uint64_t> tail_{0};  // next slot to read (consumer)
+  /// Monotonic counters; slot = counter % capacity. Each on its own cache line.
+  alignas(64) std::atomic<uint64_t> head_{0};  ///< next slot to fill (producer)
+  alignas(64) std::atomic<uint64_t> tail_{0};  ///< next slot to read (consumer)
 };
 
 }  // namespace evoloco

@@ -39,30 +39,30 @@ struct RecorderOptions {
 
 class Recorder {
  public:
-  // Opens the first log file (writes the run info). Throws on a bad output path.
+  /// Opens the first log file (writes the run info). Throws on a bad output path.
   Recorder(RecorderOptions options, run_info_t run_info);
   ~Recorder();
   Recorder(const Recorder&) = delete;
   Recorder& operator=(const Recorder&) = delete;
 
-  // Subscribes to every channel of lcm and starts the receive and writer threads.
+  /// Subscribes to every channel of lcm and starts the receive and writer threads.
   void start(lcm::LCM& lcm);
-  // Starts only the writer thread (the caller feeds ingest() itself).
+  /// Starts only the writer thread (the caller feeds ingest() itself).
   void start_writer();
-  // Stops receiving, writes what is buffered, flushes and closes. Idempotent. A write failure
-  // does not throw: check error() afterwards.
+  /// Stops receiving, writes what is buffered, flushes and closes. Idempotent. A write failure
+  /// does not throw: check error() afterwards.
   void stop();
 
-  // Receive side, one producer thread: filter, statistics, copy into the ring or drop.
+  /// Receive side, one producer thread: filter, statistics, copy into the ring or drop.
   void ingest(const std::string& channel, std::span<const uint8_t> data, int64_t recv_utime);
 
-  // Statistics of every accepted channel (messages seen on the bus, bytes, seq gaps,
-  // dropped). Read them after stop(), or from the ingest thread.
+  /// Statistics of every accepted channel (messages seen on the bus, bytes, seq gaps,
+  /// dropped). Read them after stop(), or from the ingest thread.
   const ChannelStatsTable& stats() const { return stats_; }
   int64_t ignored_messages() const { return ignored_; }
   int64_t dropped() const { return dropped_.load(); }
   int64_t written() const { return written_.load(); }
-  // First writer failure (e.g. disk full), "" when none. Thread-safe.
+  /// First writer failure (e.g. disk full), "" when none. Thread-safe.
   std::string error() const;
   const std::vector<std::filesystem::path>& files() const { return writer_.files(); }
 
@@ -76,7 +76,7 @@ class Recorder {
   LogWriter writer_;
   MessageRing ring_;
   ChannelStatsTable stats_;
-  std::map<std::string, bool> accepted_;  // filter decision per channel, cached
+  std::map<std::string, bool> accepted_;  ///< filter decision per channel, cached
   int64_t ignored_ = 0;
   std::atomic<int64_t> dropped_{0};
   std::atomic<int64_t> written_{0};

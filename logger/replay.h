@@ -13,17 +13,17 @@
 namespace evoloco {
 
 struct ReplayOptions {
-  double speed = 1.0;  // 1 = real time, 2 = twice as fast, 0 = no waiting
+  double speed = 1.0;  ///< 1 = real time, 2 = twice as fast, 0 = no waiting
   ChannelFilter filter;
 };
 
 struct ReplayResult {
   int64_t published = 0;
-  int64_t skipped = 0;               // events the filter rejected
-  std::optional<std::string> error;  // truncated or corrupt log: where playing stopped
+  int64_t skipped = 0;               ///< events the filter rejected
+  std::optional<std::string> error;  ///< truncated or corrupt log: where playing stopped
 };
 
-// Plays until the end of the log, the first bad event, or *stop becoming true.
+/// Plays until the end of the log, the first bad event, or *stop becoming true.
 ReplayResult replay_log(const std::filesystem::path& log, LcmBus& bus, const ReplayOptions& options,
                         const std::atomic<bool>* stop = nullptr);
 

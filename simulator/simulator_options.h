@@ -8,10 +8,10 @@ namespace evoloco {
 
 void add_simulator_options(po::options_description& options);
 
-// Reads and range-checks the options; errors name the key, its value and where it came from.
+/// Reads and range-checks the options; errors name the key, its value and where it came from.
 SimulatorParams simulator_params(const Config& config);
 
-// The robot description named by robot.file (resolved against the project when relative).
+/// The robot description named by robot.file (resolved against the project when relative).
 RobotModel load_robot(const Config& config);
 
 }  // namespace evoloco

@@ -28,19 +28,19 @@ class ConfigError : public std::runtime_error {
 
 class Config {
  public:
-  // default_config: file read when --config is not given ("" for none); relative paths are
-  // resolved against the current directory, then the project's source directory.
+  /// default_config: file read when --config is not given ("" for none); relative paths are
+  /// resolved against the current directory, then the project's source directory.
   Config(std::string program, std::string summary, std::string default_config = "");
 
-  // Add the program's own options here (INI key "section.key" = option "--section.key").
+  /// Add the program's own options here (INI key "section.key" = option "--section.key").
   po::options_description& options() { return options_; }
 
-  // Parses argv and the config file. Returns false when --help was printed (exit 0).
+  /// Parses argv and the config file. Returns false when --help was printed (exit 0).
   bool parse(int argc, const char* const argv[]);
 
-  // Parses INI text instead (e.g. the configuration recorded in an archive): `overrides` are
-  // "--key value" pairs that win over the text; unknown keys are ignored when allow_unknown.
-  // Errors name `source`.
+  /// Parses INI text instead (e.g. the configuration recorded in an archive): `overrides` are
+  /// "--key value" pairs that win over the text; unknown keys are ignored when allow_unknown.
+  /// Errors name `source`.
   void parse_ini_text(const std::string& text, const std::string& source,
                       const std::vector<std::string>& overrides = {}, bool allow_unknown = true);
 
@@ -52,7 +52,7 @@ class Config {
     return vm_[key].as<T>();
   }
 
-  // A number within [lo, hi]; otherwise ConfigError naming key, value, origin and the range.
+  /// A number within [lo, hi]; otherwise ConfigError naming key, value, origin and the range.
   template <class T>
   T get_in_range(const std::string& key, T lo, T hi) const {
     const T value = get<T>(key);
@@ -64,26 +64,26 @@ class Config {
     return value;
   }
 
-  // A whitespace-separated list of numbers, e.g. "0 0.4 -0.8"; expected_size < 0: any size.
+  /// A whitespace-separated list of numbers, e.g. "0 0.4 -0.8"; expected_size < 0: any size.
   std::vector<double> get_numbers(const std::string& key, int expected_size = -1) const;
 
-  // A path: relative paths are resolved against the file the key came from (or the current
-  // directory for the command line and defaults). Does not check existence.
+  /// A path: relative paths are resolved against the file the key came from (or the current
+  /// directory for the command line and defaults). Does not check existence.
   std::filesystem::path get_path(const std::string& key) const;
 
-  // Where a key's value came from: "FILE:LINE", "command line" or "default".
+  /// Where a key's value came from: "FILE:LINE", "command line" or "default".
   std::string origin(const std::string& key) const;
 
-  // The value as text, for messages.
+  /// The value as text, for messages.
   std::string value_text(const std::string& key) const;
 
-  // Throws ConfigError "option 'key' = 'value' (origin) MESSAGE" (run_main adds the program).
+  /// Throws ConfigError "option 'key' = 'value' (origin) MESSAGE" (run_main adds the program).
   [[noreturn]] void fail(const std::string& key, const std::string& message) const;
 
-  // The effective configuration as INI text (recorded in archives and logs).
+  /// The effective configuration as INI text (recorded in archives and logs).
   std::string effective_text() const;
 
-  // The config file in use, empty when none.
+  /// The config file in use, empty when none.
   const std::filesystem::path& config_file() const { return config_file_; }
   const std::string& program() const { return program_; }
   const po::variables_map& variables() const { return vm_; }
@@ -95,15 +95,15 @@ class Config {
   po::options_description options_;
   po::variables_map vm_;
   std::filesystem::path config_file_;
-  std::map<std::string, std::string> origins_;  // key -> "file:line" or "command line"
+  std::map<std::string, std::string> origins_;  ///< key -> "file:line" or "command line"
 };
 
-// Resolves a project file: as given when it exists, else relative to the project's source
-// directory (so programs run from any directory find config/...). Returns the given path when
-// neither exists, so the caller's error names what the user wrote.
+/// Resolves a project file: as given when it exists, else relative to the project's source
+/// directory (so programs run from any directory find config/...). Returns the given path when
+/// neither exists, so the caller's error names what the user wrote.
 std::filesystem::path resolve_project_path(const std::filesystem::path& path);
 
-// Runs a program's body, turning exceptions into "PROGRAM: error: TEXT" and exit code 2.
+/// Runs a program's body, turning exceptions into "PROGRAM: error: TEXT" and exit code 2.
 template <class Body>
 int run_main(const char* program, Body&& body) {
   try {

@@ -23,16 +23,16 @@ class TickHistogram {
   double mean_us() const;
   double max_us() const { return max_ns_ * 1e-3; }
   double min_us() const { return count_ ? min_ns_ * 1e-3 : 0; }
-  // Nearest-rank percentile (q in [0, 1]) at 1 us resolution: the upper edge of the bin that
-  // holds the rank-ceil(q n) sample, never above the exact max. 0 when empty.
+  /// Nearest-rank percentile (q in [0, 1]) at 1 us resolution: the upper edge of the bin that
+  /// holds the rank-ceil(q n) sample, never above the exact max. 0 when empty.
   double percentile_us(double q) const;
-  // Samples that fell beyond the histogram's range (counted in the last bin).
+  /// Samples that fell beyond the histogram's range (counted in the last bin).
   int64_t clamped() const { return clamped_; }
-  // Samples of threshold_us or more (at 1 us resolution).
+  /// Samples of threshold_us or more (at 1 us resolution).
   int64_t count_above_us(int threshold_us) const;
 
  private:
-  std::vector<uint32_t> bins_;  // bins_[i]: samples in [i, i+1) us
+  std::vector<uint32_t> bins_;  ///< bins_[i]: samples in [i, i+1) us
   int64_t count_ = 0;
   int64_t clamped_ = 0;
   int64_t sum_ns_ = 0;

@@ -13,7 +13,7 @@ class CpuLoad {
   explicit CpuLoad(int workers);
   CpuLoad(const CpuLoad&) = delete;
   CpuLoad& operator=(const CpuLoad&) = delete;
-  ~CpuLoad();  // SIGKILL and reap every worker
+  ~CpuLoad();  ///< SIGKILL and reap every worker
 
   int workers() const { return static_cast<int>(pids_.size()); }
   const std::vector<pid_t>& pids() const { return pids_; }

@@ -10,7 +10,7 @@ struct SampleStats {
   double mean = 0, p50 = 0, p99 = 0, max = 0, min = 0;
 };
 
-// Nearest-rank percentile of the samples (q in [0, 1]); 0 for no samples. Sorts a copy.
+/// Nearest-rank percentile of the samples (q in [0, 1]); 0 for no samples. Sorts a copy.
 double percentile(std::vector<double> samples, double q);
 SampleStats summarize(std::vector<double> samples);
 
