@@ -80,14 +80,26 @@ std::vector<CellTracking> track_cells(
   return results;
 }
 
-void write_json_file(const std::filesystem::path& path, const nlohmann::ordered_json& doc) {
+namespace {
+
+void write_text_file(const std::filesystem::path& path, const std::string& text) {
   const std::filesystem::path tmp = path.string() + ".tmp";
   {
     std::ofstream f(tmp);
-    f << doc.dump(2) << "\n";
+    f << text << "\n";
     if (!f) throw std::runtime_error("cannot write " + tmp.string());
   }
   std::filesystem::rename(tmp, path);
+}
+
+}  // namespace
+
+void write_json_file(const std::filesystem::path& path, const nlohmann::ordered_json& doc) {
+  write_text_file(path, doc.dump(2));
+}
+
+void write_json_file(const std::filesystem::path& path, const nlohmann::json& doc) {
+  write_text_file(path, doc.dump(2));
 }
 
 }  // namespace evoloco

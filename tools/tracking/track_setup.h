@@ -52,5 +52,6 @@ std::vector<CellTracking> track_cells(
 /// Writes `doc` (2-space indented, newline-terminated) to PATH.tmp, then renames it to PATH,
 /// so a reader never sees half a file.
 void write_json_file(const std::filesystem::path& path, const nlohmann::ordered_json& doc);
+void write_json_file(const std::filesystem::path& path, const nlohmann::json& doc);
 
 }  // namespace evoloco
