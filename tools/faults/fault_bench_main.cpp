@@ -54,7 +54,10 @@ int main(int argc, char** argv) {
     const int fifo = cfg.get_in_range<int>("fifo-priority", 0, 99);
     if (fifo > 20) evoloco::apply_realtime({.fifo_priority = fifo - 20});
     std::string command;
-    for (int i = 0; i < argc; ++i) command += (i ? " " : "") + std::string(argv[i]);
+    for (int i = 0; i < argc; ++i) {
+      if (i > 0) command += ' ';
+      command += argv[i];
+    }
     nlohmann::json out = {{"command", command}, {"machine", evoloco::machine_text()}};
     bool ok = true;
 
