@@ -68,7 +68,7 @@ class Controller {
   // a walk without an archive or to an empty cell.
   bool request(const policy_select_t& request);
 
-  // One control tick at controller time now_s with the newest state.
+  // One control tick with the newest state; the controller's clock advances dt_s per tick.
   const joint_command_t& tick(const robot_state_t& state);
   // The last command again with a new seq (lockstep: the robot re-sent the state it answers).
   const joint_command_t& resend();
