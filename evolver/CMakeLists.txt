@@ -1,6 +1,6 @@
 # evolver: MAP-Elites over SRBD policies, the batch evaluators and the evolver process.
 add_library(evolver STATIC
-  map_elites.cpp map_elites_options.cpp scalar_evaluator.cpp batched_evaluator.cpp worker_pool.cpp make_evaluator.cpp
+  map_elites.cpp map_elites_options.cpp scalar_evaluator.cpp batched_evaluator.cpp batch_stream.cpp worker_pool.cpp make_evaluator.cpp
   evolver_run.cpp background_thread.cpp progress_publisher.cpp output_files.cpp)
 target_include_directories(evolver PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(evolver PUBLIC core nlohmann_json::nlohmann_json)

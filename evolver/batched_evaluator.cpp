@@ -1,13 +1,19 @@
 #include "evolver/batched_evaluator.h"
 
+#include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <cmath>
+#include <condition_variable>
 #include <cstring>
+#include <deque>
+#include <mutex>
 #include <stdexcept>
 #include <string>
+#include <thread>
+#include <utility>
 
 #include "evolver/simd_lanes.h"
-#include "evolver/worker_pool.h"
 
 namespace evoloco {
 
@@ -570,6 +576,47 @@ class FlushDenormals {
 
 }  // namespace
 
+// The stream's shared state: the queued batches and the worker threads (docs/evolver.md,
+// "Pipeline"). Lanes take tasks from the oldest batch with tasks left, across batch ends.
+struct BatchedEvaluator::Stream {
+  using Clock = std::chrono::steady_clock;
+  struct Job {
+    std::span<const float> genomes;
+    std::span<Evaluation> out;
+    std::vector<EpisodeResult> members;  // K > 1: every member's result, genome-major
+    size_t tasks = 0;                    // (genome, member) pairs
+    size_t handed = 0;                   // tasks given to lanes
+    size_t finished = 0;                 // results written (or dropped by cancel)
+    Clock::time_point first, last;       // first task handed, last result written
+  };
+  std::mutex m;
+  std::condition_variable work_cv, done_cv;
+  std::deque<std::unique_ptr<Job>> jobs;  // front: the oldest not waited for
+  std::atomic<size_t> available{0};       // tasks not handed, over all jobs (read without m)
+  bool stop = false;
+  Clock::time_point prev_done{};
+  std::vector<std::thread> threads;
+
+  // Under m: the next task, or {nullptr, 0}.
+  std::pair<Job*, size_t> take() {
+    for (auto& j : jobs) {
+      if (j->handed < j->tasks) {
+        if (j->handed == 0) j->first = Clock::now();
+        available.fetch_sub(1, std::memory_order_relaxed);
+        return {j.get(), j->handed++};
+      }
+    }
+    return {nullptr, 0};
+  }
+  // Under m: one result of j written.
+  void finish(Job* j) {
+    if (++j->finished == j->tasks) {
+      j->last = Clock::now();
+      done_cv.notify_all();
+    }
+  }
+};
+
 BatchedEvaluator::BatchedEvaluator(const SrbdWorld& world, int num_cells, int threads)
     : world_(world), num_cells_(num_cells), threads_(threads) {
   if (threads < 1) throw std::invalid_argument("evaluator: threads must be >= 1");
@@ -692,10 +739,27 @@ BatchedEvaluator::BatchedEvaluator(const SrbdWorld& world, int num_cells, int th
   }
   k->derive(in, nullptr);
   kernel_ = std::move(k);
-  pool_ = std::make_unique<WorkerPool>(threads - 1);
+  stream_ = std::make_unique<Stream>();
+  for (int t = 0; t < threads; ++t) {
+    stream_->threads.emplace_back([this] {
+      if (kernel_->robust.episodes > 1) {
+        worker<true>();
+      } else {
+        worker<false>();
+      }
+    });
+  }
 }
 
-BatchedEvaluator::~BatchedEvaluator() = default;
+BatchedEvaluator::~BatchedEvaluator() {
+  cancel();
+  {
+    std::lock_guard lock(stream_->m);
+    stream_->stop = true;
+  }
+  stream_->work_cv.notify_all();
+  for (auto& t : stream_->threads) t.join();
+}
 
 int BatchedEvaluator::num_params() const {
   return kernel_->P;
@@ -759,171 +823,256 @@ void set_robust_lane(RobustLanes& r, const BatchedKernel& k, const SrbdModelPara
 }  // namespace
 
 void BatchedEvaluator::evaluate(std::span<const float> genomes, std::span<Evaluation> out) {
+  {
+    std::lock_guard lock(stream_->m);
+    if (!stream_->jobs.empty()) {
+      throw std::logic_error("batched evaluator: evaluate() while streamed batches are pending");
+    }
+  }
+  submit(genomes, out);
+  wait();
+}
+
+void BatchedEvaluator::submit(std::span<const float> genomes, std::span<Evaluation> out) {
+  const size_t P = static_cast<size_t>(kernel_->P);
+  if (genomes.size() != out.size() * P) {
+    throw std::invalid_argument("evaluator: genome batch size mismatch");
+  }
+  auto job = std::make_unique<Stream::Job>();
+  job->genomes = genomes;
+  job->out = out;
+  job->tasks = out.size() * static_cast<size_t>(kernel_->robust.episodes);
+  if (kernel_->robust.episodes > 1) job->members.resize(job->tasks);
+  {
+    std::lock_guard lock(stream_->m);
+    stream_->available.fetch_add(job->tasks, std::memory_order_relaxed);
+    stream_->jobs.push_back(std::move(job));
+  }
+  stream_->work_cv.notify_all();
+}
+
+double BatchedEvaluator::wait() {
+  Stream& st = *stream_;
+  std::unique_ptr<Stream::Job> job;
+  double busy_s = 0;
+  {
+    std::unique_lock lock(st.m);
+    if (st.jobs.empty()) throw std::logic_error("batched evaluator: wait() without a batch");
+    st.done_cv.wait(lock, [&] { return st.jobs.front()->finished == st.jobs.front()->tasks; });
+    job = std::move(st.jobs.front());
+    st.jobs.pop_front();
+    if (job->tasks > 0) {
+      busy_s =
+          std::chrono::duration<double>(job->last - std::max(job->first, st.prev_done)).count();
+      st.prev_done = job->last;
+    }
+  }
   const BatchedKernel& k = *kernel_;
-  const size_t P = static_cast<size_t>(k.P);
-  const size_t n = out.size();
-  if (genomes.size() != n * P) throw std::invalid_argument("evaluator: genome batch size mismatch");
   const int K = k.robust.episodes;
-  if (K == 1) {
-    run<false>(genomes, out, {});
-    return;
+  if (K > 1) {
+    for (size_t g = 0; g < job->out.size(); ++g) {
+      const EpisodeResult r = combine_ensemble(
+          std::span<const EpisodeResult>(job->members.data() + g * K, static_cast<size_t>(K)),
+          k.rules, k.weights, k.robust.fitness, k.robust.fall);
+      job->out[g] = {r.valid,     r.fitness, r.final_x, r.final_y,
+                     r.final_yaw, r.heading, r.cell,    r.steps};
+    }
   }
-  members_.resize(n * static_cast<size_t>(K));
-  run<true>(genomes, out, members_);
-  for (size_t g = 0; g < n; ++g) {
-    const EpisodeResult r = combine_ensemble(
-        std::span<const EpisodeResult>(members_.data() + g * K, static_cast<size_t>(K)), k.rules,
-        k.weights, k.robust.fitness, k.robust.fall);
-    out[g] = {r.valid, r.fitness, r.final_x, r.final_y, r.final_yaw, r.heading, r.cell, r.steps};
+  return std::max(0.0, busy_s);
+}
+
+void BatchedEvaluator::cancel() {
+  Stream& st = *stream_;
+  std::unique_lock lock(st.m);
+  // Tasks not handed out count as done; the lanes finish the episodes they run (at most one
+  // episode length).
+  for (auto& j : st.jobs) {
+    const size_t left = j->tasks - j->handed;
+    j->handed = j->tasks;
+    j->finished += left;
+    st.available.fetch_sub(left, std::memory_order_relaxed);
   }
+  st.done_cv.wait(lock, [&] {
+    for (auto& j : st.jobs) {
+      if (j->finished < j->tasks) return false;
+    }
+    return true;
+  });
+  st.jobs.clear();
 }
 
 template <bool kRobust>
-void BatchedEvaluator::run(std::span<const float> genomes, std::span<Evaluation> out,
-                           std::span<EpisodeResult> members) {
+void BatchedEvaluator::worker() {
   const BatchedKernel& k = *kernel_;
+  Stream& st = *stream_;
   const size_t P = static_cast<size_t>(k.P);
-  const size_t n = out.size();
   const int K = kRobust ? k.robust.episodes : 1;
-  const size_t tasks = n * static_cast<size_t>(K);  // (genome, member) pairs
   const SrbdModel& model = world_.model();
   const double dt_s = world_.setup().model.dt_s;
-  // Every lane takes the next task from one counter; a task's result depends only on the
-  // genome and the member, so the hand-out order does not matter.
-  std::atomic<size_t> next{0};
-  auto work = [&] {
-    FlushDenormals ftz;
-    auto lanes = std::make_unique<Lanes>(k.init);
-    std::unique_ptr<RobustLanes> rl;
-    std::unique_ptr<Lanes> scratch;
-    Perturbation nominal;
-    if constexpr (kRobust) {
-      scratch = std::make_unique<Lanes>(k.init);
-      rl = std::make_unique<RobustLanes>();
-      std::memset(rl.get(), 0, sizeof(RobustLanes));
-      for (int l = 0; l < kLanes; ++l) set_robust_lane(*rl, k, model.parameters(), nominal, l);
-    }
-    std::vector<Slot> w(P);
-    int genome[kLanes];
-    int member[kLanes] = {};
-    int active = 0;
-    auto load = [&](int l) {
-      const size_t ti = next.fetch_add(1);
-      copy_lane(*lanes, k.init, l);
-      if (ti < tasks) {
-        const size_t gi = ti / static_cast<size_t>(K);
-        genome[l] = static_cast<int>(gi);
-        member[l] = static_cast<int>(ti % static_cast<size_t>(K));
-        const float* g = genomes.data() + gi * P;
-        for (size_t j = 0; j < P; ++j) set_lane(w[j].v, l, g[j]);
-        if constexpr (kRobust) {
-          const Perturbation d = draw_perturbation(
-              k.robust, genome_seed(std::span<const float>(g, P), k.robust.seed), member[l], dt_s);
-          set_robust_lane(*rl, k, model.parameters(), d, l);
-          if (!d.nominal) {
-            // Derived on a copy, only lane l taken: the other lanes keep their numbers bit for
-            // bit (another instantiation of derive may round differently).
-            *scratch = *lanes;
-            set_state_lane(*scratch, perturbed_initial_state(model, d), k.T, l);
-            k.derive<0, true>(*scratch, rl.get());
-            copy_lane(*lanes, *scratch, l);
-          }
-        }
-        ++active;
-      } else {
-        genome[l] = -1;  // idle: stands still with zero weights
-        if constexpr (kRobust) set_robust_lane(*rl, k, model.parameters(), nominal, l);
-        for (size_t j = 0; j < P; ++j) set_lane(w[j].v, l, 0.0f);
-      }
-    };
-    for (int l = 0; l < kLanes; ++l) load(l);
-    // episode.fall_margin_steps: a lane that finished its episode upright keeps running until
-    // margin_end only to see whether it falls; its result waits in pending.
-    uint32_t in_margin = 0;
-    int margin_end[kLanes] = {};
-    EpisodeResult pending[kLanes];
-    const auto emit = [&](int l, const EpisodeResult& e) {
-      if constexpr (kRobust) {
-        members[static_cast<size_t>(genome[l]) * K + member[l]] = e;
-      } else {
-        out[static_cast<size_t>(genome[l])] = {e.valid,     e.fitness, e.final_x, e.final_y,
-                                               e.final_yaw, e.heading, e.cell,    e.steps};
-      }
-      --active;
-      load(l);
-    };
-    const auto finish_margin = [&](int l, bool fell) {
-      EpisodeResult e = pending[l];
-      if (fell) {
-        e.sums.fallen_steps = 1;  // as run_episode: counted once
-        e.fitness = episode_fitness(e.sums, e.final_x, e.final_y, k.rules.steps, k.weights);
-      }
-      in_margin &= ~(1u << l);
-      emit(l, e);
-    };
-    VI invalid, terminated;
-    // ANYmal's shape (4 feet, 5 hidden) unrolled; any other shape through the general loop.
-    const bool anymal = k.n == 4 && k.shape.num_hidden == 5;
-    while (active > 0) {
-      uint32_t done = anymal
-                          ? k.step<4, 5, kRobust>(*lanes, rl.get(), w.data(), invalid, terminated)
-                          : k.step<0, 0, kRobust>(*lanes, rl.get(), w.data(), invalid, terminated);
-      while (done) {
-        const int l = __builtin_ctz(done);
-        done &= done - 1;
-        if (genome[l] < 0) {  // an idle lane reaching the episode length: restart it
-          copy_lane(*lanes, k.init, l);
-          continue;
-        }
-        const Lanes& s = *lanes;
-        if (in_margin & (1u << l)) {  // ended early within the margin: non-finite or a rule
-          finish_margin(l, lane(invalid, l) || lane(s.s_fallen, l) > 0);
-          continue;
-        }
-        EpisodeResult e;
-        e.steps = lane(s.steps, l);
-        if (!lane(invalid, l)) {
-          EpisodeSums& sums = e.sums;
-          sums.steps = e.steps;
-          sums.xx = lane(s.s_xx, l);
-          sums.yy = lane(s.s_yy, l);
-          sums.xy = lane(s.s_xy, l);
-          sums.cos_yaw = lane(s.s_cos, l);
-          sums.sin_yaw = lane(s.s_sin, l);
-          sums.tilt2 = lane(s.s_tilt2, l);
-          sums.height2 = lane(s.s_height2, l);
-          sums.box = lane(s.s_box, l);
-          sums.fallen_steps = lane(s.s_fallen, l);
-          sums.lost_steps = lane(terminated, l) ? k.rules.steps - e.steps : 0;
-          e.valid = true;
-          e.terminated = lane(terminated, l) != 0;
-          e.final_x = static_cast<double>(lane(s.px, l)) - k.x0;
-          e.final_y = static_cast<double>(lane(s.py, l)) - k.y0;
-          e.final_yaw = std::atan2(static_cast<double>(lane(s.R[3], l)), lane(s.R[0], l));
-          e.heading = std::atan2(e.final_y, e.final_x);
-          e.cell = heading_cell(e.heading, k.num_cells);
-          e.fitness = episode_fitness(sums, e.final_x, e.final_y, k.rules.steps, k.weights);
-          if (k.rules.fall_margin_steps > 0 && !lane(terminated, l) && sums.fallen_steps == 0) {
-            pending[l] = e;
-            margin_end[l] = e.steps + k.rules.fall_margin_steps;
-            in_margin |= 1u << l;
-            continue;
-          }
-        }
-        emit(l, e);
-      }
-      for (uint32_t m = in_margin; m;) {
-        const int l = __builtin_ctz(m);
-        m &= m - 1;
-        if (lane(lanes->steps, l) >= margin_end[l]) finish_margin(l, lane(lanes->s_fallen, l) > 0);
-      }
-    }
-  };
-  if (threads_ == 1 || tasks <= static_cast<size_t>(kLanes)) {
-    work();
-    return;
+  FlushDenormals ftz;
+  auto lanes = std::make_unique<Lanes>(k.init);
+  std::unique_ptr<RobustLanes> rl;
+  std::unique_ptr<Lanes> scratch;
+  Perturbation nominal;
+  if constexpr (kRobust) {
+    scratch = std::make_unique<Lanes>(k.init);
+    rl = std::make_unique<RobustLanes>();
+    std::memset(rl.get(), 0, sizeof(RobustLanes));
+    for (int l = 0; l < kLanes; ++l) set_robust_lane(*rl, k, model.parameters(), nominal, l);
   }
-  pool_->run([&](int) { work(); });
+  std::vector<Slot> w(P);
+  Stream::Job* job[kLanes] = {};  // null: the lane is idle
+  int genome[kLanes] = {};
+  int member[kLanes] = {};
+  int active = 0;
+  // An idle lane stands still with zero weights until it gets a task.
+  const auto make_idle = [&](int l) {
+    copy_lane(*lanes, k.init, l);
+    job[l] = nullptr;
+    if constexpr (kRobust) set_robust_lane(*rl, k, model.parameters(), nominal, l);
+    for (size_t j = 0; j < P; ++j) set_lane(w[j].v, l, 0.0f);
+  };
+  const auto start = [&](int l, Stream::Job* jb, size_t ti) {
+    copy_lane(*lanes, k.init, l);
+    job[l] = jb;
+    const size_t gi = ti / static_cast<size_t>(K);
+    genome[l] = static_cast<int>(gi);
+    member[l] = static_cast<int>(ti % static_cast<size_t>(K));
+    const float* g = jb->genomes.data() + gi * P;
+    for (size_t j = 0; j < P; ++j) set_lane(w[j].v, l, g[j]);
+    if constexpr (kRobust) {
+      const Perturbation d = draw_perturbation(
+          k.robust, genome_seed(std::span<const float>(g, P), k.robust.seed), member[l], dt_s);
+      set_robust_lane(*rl, k, model.parameters(), d, l);
+      if (!d.nominal) {
+        // Derived on a copy, only lane l taken: the other lanes keep their numbers bit for
+        // bit (another instantiation of derive may round differently).
+        *scratch = *lanes;
+        set_state_lane(*scratch, perturbed_initial_state(model, d), k.T, l);
+        k.derive<0, true>(*scratch, rl.get());
+        copy_lane(*lanes, *scratch, l);
+      }
+    }
+    ++active;
+  };
+  for (int l = 0; l < kLanes; ++l) make_idle(l);
+  // Results written since the last exchange with the queue (one lock per step with events).
+  Stream::Job* finished[kLanes];
+  int num_finished = 0;
+  // Reports the finished results and gives idle lanes tasks; with no task at all, sleeps until
+  // one is queued. Returns false when the evaluator stops.
+  const auto exchange = [&]() -> bool {
+    std::pair<Stream::Job*, size_t> got[kLanes];
+    int num_got = 0;
+    int idle[kLanes];
+    int num_idle = 0;
+    for (int l = 0; l < kLanes; ++l) {
+      if (!job[l]) idle[num_idle++] = l;
+    }
+    {
+      std::unique_lock lock(st.m);
+      for (int f = 0; f < num_finished; ++f) st.finish(finished[f]);
+      num_finished = 0;
+      for (;;) {
+        if (st.stop) return false;
+        while (num_got < num_idle) {
+          const auto t = st.take();
+          if (!t.first) break;
+          got[num_got++] = t;
+        }
+        if (num_got > 0 || active > 0) break;
+        st.work_cv.wait(lock);
+      }
+    }
+    for (int i = 0; i < num_got; ++i) start(idle[i], got[i].first, got[i].second);
+    return true;
+  };
+  // episode.fall_margin_steps: a lane that finished its episode upright keeps running until
+  // margin_end only to see whether it falls; its result waits in pending.
+  uint32_t in_margin = 0;
+  int margin_end[kLanes] = {};
+  EpisodeResult pending[kLanes];
+  const auto emit = [&](int l, const EpisodeResult& e) {
+    Stream::Job* jb = job[l];
+    if constexpr (kRobust) {
+      jb->members[static_cast<size_t>(genome[l]) * K + member[l]] = e;
+    } else {
+      jb->out[static_cast<size_t>(genome[l])] = {e.valid,     e.fitness, e.final_x, e.final_y,
+                                                 e.final_yaw, e.heading, e.cell,    e.steps};
+    }
+    finished[num_finished++] = jb;
+    --active;
+    make_idle(l);
+  };
+  const auto finish_margin = [&](int l, bool fell) {
+    EpisodeResult e = pending[l];
+    if (fell) {
+      e.sums.fallen_steps = 1;  // as run_episode: counted once
+      e.fitness = episode_fitness(e.sums, e.final_x, e.final_y, k.rules.steps, k.weights);
+    }
+    in_margin &= ~(1u << l);
+    emit(l, e);
+  };
+  VI invalid, terminated;
+  // ANYmal's shape (4 feet, 5 hidden) unrolled; any other shape through the general loop.
+  const bool anymal = k.n == 4 && k.shape.num_hidden == 5;
+  for (;;) {
+    if (num_finished > 0 || active == 0 ||
+        (active < kLanes && st.available.load(std::memory_order_relaxed) > 0)) {
+      if (!exchange()) return;
+    }
+    uint32_t done = anymal ? k.step<4, 5, kRobust>(*lanes, rl.get(), w.data(), invalid, terminated)
+                           : k.step<0, 0, kRobust>(*lanes, rl.get(), w.data(), invalid, terminated);
+    while (done) {
+      const int l = __builtin_ctz(done);
+      done &= done - 1;
+      if (!job[l]) {  // an idle lane reaching the episode length: restart it
+        copy_lane(*lanes, k.init, l);
+        continue;
+      }
+      const Lanes& s = *lanes;
+      if (in_margin & (1u << l)) {  // ended early within the margin: non-finite or a rule
+        finish_margin(l, lane(invalid, l) || lane(s.s_fallen, l) > 0);
+        continue;
+      }
+      EpisodeResult e;
+      e.steps = lane(s.steps, l);
+      if (!lane(invalid, l)) {
+        EpisodeSums& sums = e.sums;
+        sums.steps = e.steps;
+        sums.xx = lane(s.s_xx, l);
+        sums.yy = lane(s.s_yy, l);
+        sums.xy = lane(s.s_xy, l);
+        sums.cos_yaw = lane(s.s_cos, l);
+        sums.sin_yaw = lane(s.s_sin, l);
+        sums.tilt2 = lane(s.s_tilt2, l);
+        sums.height2 = lane(s.s_height2, l);
+        sums.box = lane(s.s_box, l);
+        sums.fallen_steps = lane(s.s_fallen, l);
+        sums.lost_steps = lane(terminated, l) ? k.rules.steps - e.steps : 0;
+        e.valid = true;
+        e.terminated = lane(terminated, l) != 0;
+        e.final_x = static_cast<double>(lane(s.px, l)) - k.x0;
+        e.final_y = static_cast<double>(lane(s.py, l)) - k.y0;
+        e.final_yaw = std::atan2(static_cast<double>(lane(s.R[3], l)), lane(s.R[0], l));
+        e.heading = std::atan2(e.final_y, e.final_x);
+        e.cell = heading_cell(e.heading, k.num_cells);
+        e.fitness = episode_fitness(sums, e.final_x, e.final_y, k.rules.steps, k.weights);
+        if (k.rules.fall_margin_steps > 0 && !lane(terminated, l) && sums.fallen_steps == 0) {
+          pending[l] = e;
+          margin_end[l] = e.steps + k.rules.fall_margin_steps;
+          in_margin |= 1u << l;
+          continue;
+        }
+      }
+      emit(l, e);
+    }
+    for (uint32_t m = in_margin; m;) {
+      const int l = __builtin_ctz(m);
+      m &= m - 1;
+      if (lane(lanes->steps, l) >= margin_end[l]) finish_margin(l, lane(lanes->s_fallen, l) > 0);
+    }
+  }
 }
 
 }  // namespace evoloco

@@ -21,13 +21,16 @@
 #include "core/srbd/ensemble.h"
 #include "core/srbd/srbd_config.h"
 #include "evolver/batch_evaluator.h"
+#include "evolver/batch_stream.h"
 
 namespace evoloco {
 
 struct BatchedKernel;  // evolver/batched_evaluator.cpp
-class WorkerPool;      // evolver/worker_pool.h
 
-class BatchedEvaluator : public BatchEvaluator {
+// `threads` worker threads own one register group of lanes each and take tasks from the
+// queued batches (BatchStream): lanes freed by the end of one batch take genomes of the next,
+// and the threads sleep only when nothing is queued.
+class BatchedEvaluator : public BatchEvaluator, public BatchStream {
  public:
   // world must outlive the evaluator. Throws std::invalid_argument naming the option for a
   // setup it does not implement.
@@ -37,7 +40,11 @@ class BatchedEvaluator : public BatchEvaluator {
   BatchedEvaluator& operator=(const BatchedEvaluator&) = delete;
 
   int num_params() const override;
+  /// submit() and wait(); not while streamed batches are pending.
   void evaluate(std::span<const float> genomes, std::span<Evaluation> out) override;
+  void submit(std::span<const float> genomes, std::span<Evaluation> out) override;
+  double wait() override;
+  void cancel() override;
   int threads() const { return threads_; }
   static int lanes();  // episodes per register
 
@@ -46,14 +53,13 @@ class BatchedEvaluator : public BatchEvaluator {
   int num_cells_;
   int threads_;
   std::unique_ptr<const BatchedKernel> kernel_;
-  std::unique_ptr<WorkerPool> pool_;    // threads - 1 workers, kept between batches
-  std::vector<EpisodeResult> members_;  // K > 1: every member's result, genome-major
+  struct Stream;  // the queue and the threads (batched_evaluator.cpp)
+  std::unique_ptr<Stream> stream_;
 
-  // kRobust: run the (genome, member) tasks of the ensemble into members; else the nominal
-  // episodes straight into out.
+  // A worker thread's loop. kRobust: its lanes run the (genome, member) tasks of the
+  // ensembles, combined by wait(); else the nominal episodes straight into the batch's out.
   template <bool kRobust>
-  void run(std::span<const float> genomes, std::span<Evaluation> out,
-           std::span<EpisodeResult> members);
+  void worker();
 };
 
 }  // namespace evoloco

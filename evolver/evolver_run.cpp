@@ -5,13 +5,14 @@
 #include <cstdio>
 #include <fstream>
 #include <iterator>
+#include <memory>
 #include <set>
 #include <sstream>
 #include <stdexcept>
 #include <vector>
 
 #include "core/archive/archive_file.h"
-#include "evolver/background_thread.h"
+#include "evolver/batch_stream.h"
 #include "evolver/byte_buffer.h"
 
 namespace evoloco {
@@ -215,13 +216,13 @@ Checkpoint read_checkpoint(std::istream& in, const std::string& source) {
   }
   if (in.get() != '\n') throw std::runtime_error(where + "no newline after the header");
   // The sizes come from the file: check them against the bytes that are there before
-  // allocating (a lying archive_bytes once asked for a terabyte; found while writing the fuzz targets).
+  // allocating (a lying archive_bytes once asked for a terabyte; found while writing the fuzz
+  // targets).
   const std::streampos body = in.tellg();
   in.seekg(0, std::ios::end);
   const std::streamoff left = in.tellg() - body;
   in.seekg(body);
-  if (!in || body < 0 || nbytes < 0 || npending < 0 || nbytes > left ||
-      npending != left - nbytes) {
+  if (!in || body < 0 || nbytes < 0 || npending < 0 || nbytes > left || npending != left - nbytes) {
     throw std::runtime_error(where + "archive_bytes " + std::to_string(nbytes) +
                              " and pending_bytes " + std::to_string(npending) + " but " +
                              std::to_string(left) + " bytes follow the header");
@@ -401,36 +402,44 @@ RunCounters EvolverRun::run(const AfterBatch& after_batch, const std::function<b
     return go;
   };
 
-  BackgroundThread evaluation;
-  std::vector<float> genomes, next_genomes;
-  std::vector<Evaluation> evals(static_cast<size_t>(count));
+  // The evaluator as a stream: batch g+1 is queued before batch g ends, so its lanes go on
+  // into g+1 (a plain evaluator runs one batch after the other on a background thread).
+  auto* own_stream = dynamic_cast<BatchStream*>(&eval_);
+  std::unique_ptr<SerialBatchStream> serial;
+  if (!own_stream) serial = std::make_unique<SerialBatchStream>(eval_);
+  BatchStream& stream = own_stream ? *own_stream : *serial;
+  CancelOnExit cancel_on_exit(stream);  // an exception leaves no thread in these buffers
+  std::vector<float> genomes[2];
+  std::vector<Evaluation> evals[2];
+  for (auto& e : evals) e.resize(static_cast<size_t>(count));
   int64_t g = c_.generation;
+  // Whether the evaluation budget lets batch h + 1 follow batch h (every batch is B episodes);
+  // a wall-time budget or stop() can still end the run after h: the batch queued ahead is then
+  // dropped (cancel).
+  auto may_follow = [&](int64_t h) {
+    return !(opt_.budget_evals > 0 && (h + 1) * B >= opt_.budget_evals);
+  };
+  auto queue = [&](int64_t h) {
+    auto& gs = genomes[h & 1];
+    const auto tm = Clock::now();
+    me_.make_genomes(opt_.seed, h, first, count, gs);
+    c_.side_s += seconds_since(tm);
+    stream.submit(gs, evals[h & 1]);
+  };
   bool go = agree_go();
-  if (go) me_.make_genomes(opt_.seed, g, first, count, genomes);
+  if (go) queue(g);
   while (go) {
-    // Batch g on the evaluator's threads ...
-    double eval_s = 0;
-    evaluation.start([&] {
-      const auto te = Clock::now();
-      eval_.evaluate(genomes, evals);
-      eval_s = seconds_since(te);
-    });
-    // ... while generation g-1 is verified and inserted and batch g+1 made from the archive
-    // without generation g (the one-generation lag of the rule in evolver_run.h).
-    int changed = 0;
-    try {
-      changed = insert_pending(ranks);
-      const auto tm = Clock::now();
-      me_.make_genomes(opt_.seed, g + 1, first, count, next_genomes);
-      c_.side_s += seconds_since(tm);
-    } catch (...) {
-      evaluation.wait();
-      throw;
-    }
+    // While batch g evaluates: generation g-1 is verified and inserted, and batch g+1 is made
+    // from the archive without generation g (the one-generation lag of the rule in
+    // evolver_run.h) and queued behind g.
+    const int changed = insert_pending(ranks);
+    const bool queued_next = may_follow(g);
+    if (queued_next) queue(g + 1);
     const auto tw = Clock::now();
-    evaluation.wait();
+    c_.eval_s += stream.wait();
     c_.eval_wait_s += seconds_since(tw);
-    c_.eval_s += eval_s;
+    const std::vector<float>& gs = genomes[g & 1];
+    const std::vector<Evaluation>& es = evals[g & 1];
 
     // Candidates of batch g: those that would improve the archive they will be inserted into
     // (generations 0 .. g-1, which this rank's replica now is).
@@ -438,15 +447,15 @@ RunCounters EvolverRun::run(const AfterBatch& after_batch, const std::function<b
     int64_t steps = 0, invalid = 0;
     std::vector<Candidate> mine;
     for (int k = 0; k < count; ++k) {
-      const Evaluation& e = evals[static_cast<size_t>(k)];
+      const Evaluation& e = es[static_cast<size_t>(k)];
       steps += e.steps;
       invalid += e.valid ? 0 : 1;
       if (!me_.improves(e)) continue;
       Candidate c;
       c.index = first + k;
       c.eval = e;
-      c.genome.assign(genomes.begin() + static_cast<std::ptrdiff_t>(k * P),
-                      genomes.begin() + static_cast<std::ptrdiff_t>((k + 1) * P));
+      c.genome.assign(gs.begin() + static_cast<std::ptrdiff_t>(k * P),
+                      gs.begin() + static_cast<std::ptrdiff_t>((k + 1) * P));
       mine.push_back(std::move(c));
     }
     w.put(static_cast<int32_t>(count));
@@ -490,10 +499,12 @@ RunCounters EvolverRun::run(const AfterBatch& after_batch, const std::function<b
         last_checkpoint = now;
       }
     }
-    std::swap(genomes, next_genomes);
     ++g;
     go = agree_go();
+    if (go && !queued_next) queue(g);         // the budget said no, yet the root goes on: not ahead
+    if (!go && queued_next) stream.cancel();  // the batch queued ahead is not part of the run
   }
+  cancel_on_exit.release();
   // The pipeline's state: a resume continues exactly as this run would have.
   if (root) save_checkpoint();
   insert_pending(ranks);
