@@ -51,7 +51,7 @@ target_link_libraries(fuzz_core
 add_library(fuzz_evolver STATIC
   ${EVOLOCO_SOURCE_DIR}/evolver/evolver_run.cpp ${EVOLOCO_SOURCE_DIR}/evolver/map_elites.cpp
   ${EVOLOCO_SOURCE_DIR}/evolver/map_elites_options.cpp ${EVOLOCO_SOURCE_DIR}/evolver/worker_pool.cpp
-  ${EVOLOCO_SOURCE_DIR}/evolver/background_thread.cpp)
+  ${EVOLOCO_SOURCE_DIR}/evolver/batch_stream.cpp)
 target_link_libraries(fuzz_evolver PUBLIC fuzz_core)
 set(FUZZ_LOGGER_SOURCES)
 foreach(f log_reader log_summary channel_stats message_types run_info)
