@@ -42,6 +42,7 @@ void MapElites::make_genomes(uint64_t seed, int64_t generation, int first, int c
   }
   const bool random =
       static_cast<double>(filled.size()) < s_.random_fraction * s_.num_cells || filled.empty();
+  const ZigguratTables& zig = ZigguratTables::get();
   const auto make = [&](int k) {
     const int i = first + k;
     Rng rng = Rng::stream(seed, static_cast<uint64_t>(generation), static_cast<uint64_t>(i));
@@ -52,9 +53,9 @@ void MapElites::make_genomes(uint64_t seed, int64_t generation, int first, int c
     }
     const auto& x = cells_[filled[rng.below(filled.size())]].params;
     const auto& y = cells_[filled[rng.below(filled.size())]].params;
-    const double line = s_.sigma_line * rng.normal_zig();
+    const double line = s_.sigma_line * rng.normal_zig(zig);
     for (size_t j = 0; j < P; ++j) {
-      const double v = x[j] + s_.sigma_iso * rng.normal_zig() + line * (y[j] - x[j]);
+      const double v = x[j] + s_.sigma_iso * rng.normal_zig(zig) + line * (y[j] - x[j]);
       g[j] = std::clamp(static_cast<float>(v), s_.lo, s_.hi);
     }
   };

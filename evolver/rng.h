@@ -91,8 +91,9 @@ class Rng {
   // Standard normal by the ziggurat (exact; one 64-bit draw and a table compare for 98.8% of
   // the values, exp/log only in the wedges and the tail): about 15x cheaper than normal(),
   // which made make_batch cost a fifth of the evolver's time. The mutation uses it.
-  double normal_zig() {
-    const ZigguratTables& t = ZigguratTables::get();
+  double normal_zig() { return normal_zig(ZigguratTables::get()); }
+  // The same with the tables passed in (the mutation's loop: no static guard per draw).
+  double normal_zig(const ZigguratTables& t) {
     for (;;) {
       const uint64_t bits = next();
       const double u = 2.0 * (static_cast<double>(bits >> 11) * 0x1.0p-53) - 1.0;  // [-1, 1)
