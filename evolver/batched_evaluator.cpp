@@ -956,9 +956,11 @@ void BatchedEvaluator::worker() {
     ++active;
   };
   for (int l = 0; l < kLanes; ++l) make_idle(l);
-  // Results written since the last exchange with the queue (one lock per step with events).
+  // Results written since the last exchange with the queue (one lock per step with events),
+  // and the lanes they freed (reset by start() or, without a task, by make_idle()).
   Stream::Job* finished[kLanes];
   int num_finished = 0;
+  uint32_t freed = 0;
   // Reports the finished results and gives idle lanes tasks; with no task at all, sleeps until
   // one is queued. Returns false when the evaluator stops.
   const auto exchange = [&]() -> bool {
@@ -984,7 +986,11 @@ void BatchedEvaluator::worker() {
         st.work_cv.wait(lock);
       }
     }
-    for (int i = 0; i < num_got; ++i) start(idle[i], got[i].first, got[i].second);
+    for (int i = 0; i < num_got; ++i) {
+      start(idle[i], got[i].first, got[i].second);
+      freed &= ~(1u << idle[i]);
+    }
+    for (; freed; freed &= freed - 1) make_idle(__builtin_ctz(freed));  // no task for them
     return true;
   };
   // episode.fall_margin_steps: a lane that finished its episode upright keeps running until
@@ -1002,7 +1008,8 @@ void BatchedEvaluator::worker() {
     }
     finished[num_finished++] = jb;
     --active;
-    make_idle(l);
+    job[l] = nullptr;
+    freed |= 1u << l;
   };
   const auto finish_margin = [&](int l, bool fell) {
     EpisodeResult e = pending[l];
