@@ -4,7 +4,8 @@
 // (uniform in map_elites.init_range; they fall early, so episodes/s overstates the work).
 // Prints a table and writes the figures to --json FILE (key steps_per_s: batched, 2 threads,
 // whole-episode policies). Rows "-b256" evaluate in calls of one generation (map_elites.batch),
-// as the evolver does: lanes drain at the end of every call.
+// each call waited for: lanes drain at the end of every call (the evolver streams its batches
+// instead, evolver/batch_stream.h).
 #include <sys/resource.h>
 
 #include <algorithm>
