@@ -11,3 +11,4 @@ evoloco_add_test(ensemble_test SOURCES ensemble_test.cpp LIBS evolver test_suppo
 evoloco_add_test(output_files_test SOURCES output_files_test.cpp LIBS evolver test_support LABEL unit)
 evoloco_add_test(map_elites_options_test SOURCES map_elites_options_test.cpp LIBS evolver LABEL unit)
 evoloco_add_test(run_config_test SOURCES run_config_test.cpp LIBS evolver LABEL unit)
+evoloco_add_test(batch_stream_test SOURCES batch_stream_test.cpp LIBS evolver test_support LABEL unit)
