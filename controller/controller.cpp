@@ -39,6 +39,23 @@ BasePose base_pose_of(const robot_state_t& s) {
   return b;
 }
 
+MeasuredBase measured_base_of(const robot_state_t& s, const Eigen::VectorXd& q,
+                              const RobotModel& robot, Wbik& wbik) {
+  MeasuredBase m;
+  const BasePose b = base_pose_of(s);
+  m.pos_world = b.pos_world;
+  m.rot_world = b.rot_world;
+  m.linvel_world =
+      Eigen::Vector3d(s.base_linvel_world[0], s.base_linvel_world[1], s.base_linvel_world[2]);
+  m.angvel_body =
+      Eigen::Vector3d(s.base_angvel_body[0], s.base_angvel_body[1], s.base_angvel_body[2]);
+  std::array<Eigen::Vector3d, kMaxWbikLegs> centres;
+  wbik.foot_positions_world(b, q, centres);
+  for (int i = 0; i < robot.num_legs(); ++i)
+    m.foot_pos_world[i] = centres[i] - Eigen::Vector3d(0, 0, robot.legs()[i].foot_radius);
+  return m;
+}
+
 Controller::Controller(const RobotModel& robot, const ControllerParams& params)
     : robot_(robot),
       params_(params),
@@ -359,20 +376,8 @@ void Controller::track(const WbikTargets& targets, const Eigen::Vector3d& base_v
 }
 
 void Controller::walk_tick(const robot_state_t& s) {
-  MeasuredBase measured;
-  const BasePose b = base_pose_of(s);
-  measured.pos_world = b.pos_world;
-  measured.rot_world = b.rot_world;
-  measured.linvel_world =
-      Eigen::Vector3d(s.base_linvel_world[0], s.base_linvel_world[1], s.base_linvel_world[2]);
-  measured.angvel_body =
-      Eigen::Vector3d(s.base_angvel_body[0], s.base_angvel_body[1], s.base_angvel_body[2]);
-  if (params_.closed_loop && params_.closed_loop_channels.feet) {
-    std::array<Eigen::Vector3d, kMaxWbikLegs> centres;
-    wbik_.foot_positions_world(b, q_meas_, centres);
-    for (int i = 0; i < legs_; ++i)
-      measured.foot_pos_world[i] = centres[i] - Eigen::Vector3d(0, 0, robot_.legs()[i].foot_radius);
-  }
+  // Measured in open loop too: the reference records its difference from the plan.
+  const MeasuredBase measured = measured_base_of(s, q_meas_, robot_, wbik_);
   const SrbdSetup& setup = world_->setup();
   if (params_.stop_at_episode_end &&
       reference_->time_s() + 0.5 * params_.dt_s >= setup.rules.steps * setup.model.dt_s) {
@@ -380,8 +385,7 @@ void Controller::walk_tick(const robot_state_t& s) {
     stop_tick();
     return;
   }
-  const ReferenceSample& ref =
-      reference_->advance(params_.dt_s, params_.closed_loop ? &measured : nullptr);
+  const ReferenceSample& ref = reference_->advance(params_.dt_s, &measured);
   if (params_.closed_loop) nominal_->advance(params_.dt_s, nullptr);
   if (!reference_->valid()) {
     status_.fault_text = "the SRBD reference diverged: stopping";

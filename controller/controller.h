@@ -140,4 +140,11 @@ class Controller {
 // Reads a robot_state_t's trunk pose.
 BasePose base_pose_of(const robot_state_t& state);
 
+/// What closed loop takes from a robot_state_t (docs/lcm-interface.md, "Closed loop"): the
+/// trunk origin's pose and velocity (world), the angular velocity (body axes) and the feet's
+/// contact points, by forward kinematics of the measured joint angles q (state.q, given as a
+/// vector so that the control loop does not allocate) from the measured trunk.
+MeasuredBase measured_base_of(const robot_state_t& state, const Eigen::VectorXd& q,
+                              const RobotModel& robot, Wbik& wbik);
+
 }  // namespace evoloco

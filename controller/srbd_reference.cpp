@@ -63,6 +63,7 @@ void SrbdReference::srbd_step(const MeasuredBase* measured) {
   const double dt = model.parameters().options.dt_s;
   prev_ = next_;
   ++k_;
+  if (measured && k_ > 0) record_difference(*measured);
   if (closed_loop_gain_ > 0 && measured && k_ > 0) resynchronise(*measured);
   if (!valid_) return;  // hold the last valid state
   next_ = prev_;
@@ -80,6 +81,29 @@ void SrbdReference::srbd_step(const MeasuredBase* measured) {
       swing_[i] =
           SwingSpline(f.position_world, f.next_foothold_world, gait.swing_steps * dt, clearance_m_);
     }
+  }
+}
+
+void SrbdReference::record_difference(const MeasuredBase& measured) {
+  const Eigen::Matrix3d R_meas = anchor_R_.transpose() * measured.rot_world;
+  const Eigen::Vector3d com_offset_world = measured.rot_world * com_body_;
+  const Eigen::Vector3d omega_world = measured.rot_world * measured.angvel_body;
+  ResyncDifference& d = difference_;
+  d.t_s = k_ * runner_.model().parameters().options.dt_s;
+  d.com_pos =
+      anchor_R_.transpose() * (measured.pos_world + com_offset_world - anchor_p_) - prev_.p_world;
+  d.com_vel =
+      anchor_R_.transpose() * (measured.linvel_world + omega_world.cross(com_offset_world)) -
+      prev_.v_world;
+  d.rotation = so3_log(prev_.R_world_body.transpose() * R_meas);
+  d.angvel = anchor_R_.transpose() * omega_world - prev_.R_world_body * prev_.omega_body;
+  d.stance_foot_xy_max = d.stance_foot_z_max = 0;
+  for (int i = 0; i < prev_.num_feet; ++i) {
+    if (!prev_.feet[i].stance) continue;
+    const Eigen::Vector3d foot = anchor_R_.transpose() * (measured.foot_pos_world[i] - anchor_p_);
+    d.stance_foot_xy_max =
+        std::max(d.stance_foot_xy_max, (foot - prev_.feet[i].position_world).head<2>().norm());
+    d.stance_foot_z_max = std::max(d.stance_foot_z_max, std::abs(foot.z()));
   }
 }
 

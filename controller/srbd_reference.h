@@ -63,6 +63,19 @@ struct MeasuredBase {
   std::array<Eigen::Vector3d, kMaxFeet> foot_pos_world = zero_per_foot();
 };
 
+/// The measured robot against the SRBD at one SRBD step, before re-synchronisation (measured
+/// minus SRBD, the SRBD's frame): what closed loop changes, channel by channel. Recorded at
+/// every SRBD step that has a measurement, in open loop too (nothing is changed there).
+struct ResyncDifference {
+  double t_s = -1;                                     ///< < 0: none recorded yet
+  Eigen::Vector3d com_pos = Eigen::Vector3d::Zero();   ///< m
+  Eigen::Vector3d com_vel = Eigen::Vector3d::Zero();   ///< m/s
+  Eigen::Vector3d rotation = Eigen::Vector3d::Zero();  ///< rad, log(R_srbd^T R_meas), body axes
+  Eigen::Vector3d angvel = Eigen::Vector3d::Zero();    ///< rad/s, world axes
+  double stance_foot_xy_max = 0;                       ///< m, largest stance-foot distance (x, y)
+  double stance_foot_z_max = 0;                        ///< m, largest |z| of a stance foot
+};
+
 class SrbdReference {
  public:
   // com_body: whole-body COM relative to the trunk origin (RobotModel::srbd_parameters()).
@@ -85,6 +98,8 @@ class SrbdReference {
   Eigen::Vector3d to_world(const Eigen::Vector3d& p_srbd) const;
   Eigen::Matrix3d to_world(const Eigen::Matrix3d& R_srbd) const;
   bool valid() const { return valid_; }
+  /// Measured minus SRBD at the latest SRBD step with a measurement (before it was fed back).
+  const ResyncDifference& last_difference() const { return difference_; }
   // For a foot in swing now: its touch-down point (world contact point) and the swing time left.
   Eigen::Vector3d touchdown_world(int foot) const {
     return to_world(swing_[foot].touchdown_world());
@@ -96,6 +111,7 @@ class SrbdReference {
  private:
   void srbd_step(const MeasuredBase* measured);
   void resynchronise(const MeasuredBase& measured);  // prev_ towards the measured robot
+  void record_difference(const MeasuredBase& measured);
   void fill_sample();
 
   const PolicyRunner& runner_;
@@ -115,6 +131,7 @@ class SrbdReference {
   Eigen::Matrix3d anchor_R_ = Eigen::Matrix3d::Identity();
   Eigen::Vector3d anchor_p_ = Eigen::Vector3d::Zero();
   ReferenceSample sample_;
+  ResyncDifference difference_;
 };
 
 }  // namespace evoloco

@@ -76,7 +76,8 @@ CellTracking track_cell(const RobotModel& robot, const SimulatorParams& sim_para
         const ReferenceSample& ref = ctrl.reference()->sample();
         const BasePose robot_base = base_pose_of(sim.true_state());
         out.trace.push_back({out.walked_s, ref.base_pos_world, roll_pitch_yaw(ref.base_rot_world),
-                             robot_base.pos_world, roll_pitch_yaw(robot_base.rot_world)});
+                             robot_base.pos_world, roll_pitch_yaw(robot_base.rot_world),
+                             ctrl.reference()->last_difference()});
       }
       out.walked_s += ctrl_params.dt_s;
       residual_sum += ctrl.status().wbik_residual;

@@ -29,6 +29,8 @@ struct TraceRow {
   double t_s = 0;
   Eigen::Vector3d ref_pos = Eigen::Vector3d::Zero(), ref_rpy = Eigen::Vector3d::Zero();
   Eigen::Vector3d robot_pos = Eigen::Vector3d::Zero(), robot_rpy = Eigen::Vector3d::Zero();
+  // The controller's measured state minus its SRBD at the latest SRBD step (before feedback).
+  ResyncDifference difference;
 };
 
 struct CellTracking {

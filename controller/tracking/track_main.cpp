@@ -133,12 +133,17 @@ int main(int argc, char** argv) {
         std::snprintf(name, sizeof name, "cell_%03d.csv", r.cell);
         std::ofstream f(out_dir / "trace" / name);
         f << "t_s,ref_x,ref_y,ref_z,ref_roll,ref_pitch,ref_yaw,robot_x,robot_y,robot_z,robot_roll,"
-             "robot_pitch,robot_yaw\n";
+             "robot_pitch,robot_yaw,d_t_s,d_com_x,d_com_y,d_com_z,d_vel_x,d_vel_y,d_vel_z,d_rot_x,"
+             "d_rot_y,d_rot_z,d_angvel_x,d_angvel_y,d_angvel_z,d_foot_xy_max,d_foot_z_max\n";
         for (const auto& row : r.trace) {
           f << row.t_s;
           for (const auto* v : {&row.ref_pos, &row.ref_rpy, &row.robot_pos, &row.robot_rpy})
             f << ',' << (*v)[0] << ',' << (*v)[1] << ',' << (*v)[2];
-          f << '\n';
+          const evoloco::ResyncDifference& d = row.difference;
+          f << ',' << d.t_s;
+          for (const auto* v : {&d.com_pos, &d.com_vel, &d.rotation, &d.angvel})
+            f << ',' << (*v)[0] << ',' << (*v)[1] << ',' << (*v)[2];
+          f << ',' << d.stance_foot_xy_max << ',' << d.stance_foot_z_max << '\n';
         }
       }
       std::printf("  wrote %zu traces to %s\n", results.size(), (out_dir / "trace").c_str());
