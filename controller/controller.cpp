@@ -404,13 +404,20 @@ void Controller::walk_tick(const robot_state_t& s) {
     foot_vel[i] = ref.foot_vel_world[i];
   }
   track(t, ref.base_linvel_world, ref.base_angvel_world, foot_vel);
-  if (params_.contact_feedforward != ControllerParams::ContactFeedforward::off) {
+  // Closed loop with the height fed back: the position targets sit where the robot is, so no
+  // spring deflection carries the weight any more; the SRBD's normal forces must
+  // (docs/controller.md).
+  const ControllerParams::ContactFeedforward feedforward =
+      params_.closed_loop && params_.closed_loop_channels.height
+          ? ControllerParams::ContactFeedforward::full
+          : params_.contact_feedforward;
+  if (feedforward != ControllerParams::ContactFeedforward::off) {
     std::array<Eigen::Vector3d, kMaxWbikLegs> force;
     force.fill(Eigen::Vector3d::Zero());
     std::array<bool, kMaxWbikLegs> contact{};
     for (int i = 0; i < legs_; ++i) {
       force[i] = ref.foot_force_world[i];
-      if (params_.contact_feedforward == ControllerParams::ContactFeedforward::horizontal) {
+      if (feedforward == ControllerParams::ContactFeedforward::horizontal) {
         force[i].z() = 0;  // the support stays with the springs: no saturation
       }
       contact[i] = ref.stance[i] && s.foot_contact[i];  // no push into the air

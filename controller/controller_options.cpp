@@ -38,9 +38,10 @@ void add_controller_options(po::options_description& o) {
       "reference.closed_loop_gain", po::value<double>()->default_value(1.0),
       "closed loop: fraction (0, 1] of the way to the measured state per SRBD step")(
       "reference.closed_loop_channels",
-      po::value<std::string>()->default_value("position velocity yaw yaw_rate"),
+      po::value<std::string>()->default_value("all"),
       "closed loop: what is fed back, any of position velocity yaw yaw_rate height attitude "
-      "angular_velocity feet, or all (the whole base state and the stance feet)")(
+      "angular_velocity feet, or all (the whole base state and the stance feet); with height "
+      "the contact forces are fed forward in full (the targets no longer carry the weight)")(
       "faults.max_tilt", po::value<double>()->default_value(0.8), "rad, trunk tilt -> damping")(
       "faults.min_height", po::value<double>()->default_value(0.2), "m, trunk height -> damping");
 }

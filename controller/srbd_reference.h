@@ -40,6 +40,7 @@ struct ReferenceSample {
 };
 
 /// Which parts of the state the closed loop feeds back.
+/// Default {}: the horizontal state (the controller's default is all(), controller_options.cpp).
 struct ClosedLoopChannels {
   bool position = true;  ///< COM x, y
   bool velocity = true;  ///< COM vx, vy
