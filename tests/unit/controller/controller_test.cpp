@@ -32,7 +32,10 @@ archive_t random_archive() {
 }
 
 struct Rig {
-  Rig() : sim(robot(), SimulatorParams{}), ctrl(robot(), params()) { sim.reset(); }
+  Rig() : Rig(params()) {}
+  explicit Rig(const ControllerParams& p) : sim(robot(), SimulatorParams{}), ctrl(robot(), p) {
+    sim.reset();
+  }
   void run(double seconds) {
     for (int k = 0; k < static_cast<int>(seconds * 1000); ++k) {
       sim.set_command(ctrl.tick(sim.state()));
@@ -106,6 +109,35 @@ TEST(Controller, StopEndsTheWalkInAStance) {
   EXPECT_FALSE(rig.sim.fallen());
   rig.run(1.0);  // and it keeps standing
   EXPECT_GT(rig.height(), 0.4);
+}
+
+// Closed loop on the whole base state puts the reference where the robot is every SRBD step, so
+// no spring deflection carries the weight: without the SRBD's normal forces fed forward the
+// trunk sank to the 0.2 m fault within 0.3 s on every cell (docs/results.md). With them it holds
+// its height like open loop.
+TEST(Controller, ClosedLoopOnTheHeightKeepsTheTrunkUp) {
+  const auto lowest_height_walking = [](ControllerParams p) {
+    Rig rig(p);
+    rig.ctrl.set_archive(random_archive());
+    rig.request(policy_select_t::COMMAND_STAND);
+    rig.run(0.7);
+    rig.request(policy_select_t::COMMAND_WALK, 4);
+    double lowest = 1e9;
+    for (int k = 0; k < 600; ++k) {
+      rig.run(0.001);
+      lowest = std::min(lowest, rig.height());
+    }
+    EXPECT_EQ(rig.ctrl.mode(), +controller_status_t::MODE_WALK);
+    return lowest;
+  };
+  ControllerParams open = params();
+  ControllerParams closed = params();
+  closed.closed_loop = true;
+  closed.closed_loop_channels = ClosedLoopChannels::all();
+  const double open_lowest = lowest_height_walking(open);
+  const double closed_lowest = lowest_height_walking(closed);
+  EXPECT_GT(open_lowest, 0.4);
+  EXPECT_GT(closed_lowest, open_lowest - 0.03);
 }
 
 TEST(Controller, StaleStateDampsAndLatchesAFault) {
