@@ -352,6 +352,7 @@ void Controller::start_walk(const robot_state_t& s, int cell) {
     nominal_->start(c.params, measured.pos_world.x(), measured.pos_world.y(),
                     yaw_of(measured.rot_world), 0.0);
   }
+  walk_ticks_ = 0;
   ik_base_.pos_world = reference_->sample().base_pos_world;
   ik_base_.rot_world = reference_->sample().base_rot_world;
   q_d_ = q_stand_;
@@ -385,7 +386,14 @@ void Controller::walk_tick(const robot_state_t& s) {
     stop_tick();
     return;
   }
-  const ReferenceSample& ref = reference_->advance(params_.dt_s, &measured);
+  const int lag = std::clamp(params_.closed_loop_lag_ticks, 0, kMaxClosedLoopLag);
+  const size_t ring = measured_ring_.size();
+  if (walk_ticks_ == 0) measured_ring_.fill(measured);  // before the walk: as it stood
+  measured_ring_[walk_ticks_ % ring] = measured;
+  const MeasuredBase& fed_back =
+      measured_ring_[(walk_ticks_ + static_cast<int64_t>(ring) - lag) % ring];
+  ++walk_ticks_;
+  const ReferenceSample& ref = reference_->advance(params_.dt_s, lag > 0 ? &fed_back : &measured);
   if (params_.closed_loop) nominal_->advance(params_.dt_s, nullptr);
   if (!reference_->valid()) {
     status_.fault_text = "the SRBD reference diverged: stopping";

@@ -45,6 +45,11 @@ struct ControllerParams {
   bool closed_loop = false;       // re-synchronise the SRBD with the measured base
   double closed_loop_gain = 1.0;  // fraction of the way to the measured state, per SRBD step
   ClosedLoopChannels closed_loop_channels;
+  // Closed loop feeds back the robot as it was this many control ticks ago (0: the newest
+  // state). A lag makes the joint springs pull the robot towards where the SRBD, started from
+  // the lagged state, says it should be now: a deflection that grows with the velocity error,
+  // the damping that the targets-at-the-robot closed loop otherwise lacks (docs/controller.md).
+  int closed_loop_lag_ticks = 0;
   double max_tilt_rad = 0.8;       // fault beyond this trunk tilt
   double min_base_height_m = 0.2;  // fault below this trunk height
   double damping_kd = 2.0;         // N m s/rad, own damping command (when not relying on the robot)
@@ -119,6 +124,10 @@ class Controller {
   std::unique_ptr<SrbdWorld> world_;
   std::unique_ptr<SrbdReference> reference_;
   std::unique_ptr<SrbdReference> nominal_;  // closed loop: the open-loop plan (shadow)
+  // Closed loop: the last measured states (ring), for closed_loop_lag_ticks.
+  static constexpr int kMaxClosedLoopLag = 64;
+  std::array<MeasuredBase, kMaxClosedLoopLag + 1> measured_ring_;
+  int64_t walk_ticks_ = 0;
 
   joint_command_t command_{};  // {}: LCM types do not initialise their fields
   srbd_reference_t reference_msg_{};

@@ -37,11 +37,13 @@ void add_controller_options(po::options_description& o) {
       "re-synchronise the SRBD state with the measured base every SRBD step")(
       "reference.closed_loop_gain", po::value<double>()->default_value(1.0),
       "closed loop: fraction (0, 1] of the way to the measured state per SRBD step")(
-      "reference.closed_loop_channels",
-      po::value<std::string>()->default_value("all"),
+      "reference.closed_loop_channels", po::value<std::string>()->default_value("all"),
       "closed loop: what is fed back, any of position velocity yaw yaw_rate height attitude "
       "angular_velocity feet, or all (the whole base state and the stance feet); with height "
       "the contact forces are fed forward in full (the targets no longer carry the weight)")(
+      "reference.closed_loop_lag_ms", po::value<double>()->default_value(5.0, "5"),
+      "closed loop: feed back the robot as it was this long ago (ms, whole control ticks; "
+      "a lag lets the joint springs damp the velocity error)")(
       "faults.max_tilt", po::value<double>()->default_value(0.8), "rad, trunk tilt -> damping")(
       "faults.min_height", po::value<double>()->default_value(0.2), "m, trunk height -> damping");
 }
@@ -133,6 +135,10 @@ ControllerParams controller_params(const Config& c, const RobotModel& robot,
   p.closed_loop = c.get<bool>("reference.closed_loop");
   p.closed_loop_gain = c.get_in_range<double>("reference.closed_loop_gain", 1e-6, 1.0);
   p.closed_loop_channels = closed_loop_channels(c, "reference.closed_loop_channels");
+  p.closed_loop_lag_ticks = static_cast<int>(std::lround(
+      c.get_in_range<double>("reference.closed_loop_lag_ms", 0.0, 1000.0) * 1e-3 / p.dt_s));
+  if (p.closed_loop_lag_ticks > 64)
+    c.fail("reference.closed_loop_lag_ms", "is more than 64 control ticks");
   p.max_tilt_rad = c.get_in_range<double>("faults.max_tilt", 0.01, 3.2);
   p.min_base_height_m = c.get_in_range<double>("faults.min_height", -10.0, 10.0);
   return p;
