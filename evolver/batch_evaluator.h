@@ -5,18 +5,13 @@
 #include <cstdint>
 #include <span>
 
+#include "core/srbd/episode.h"
+
 namespace evoloco {
 
-struct Evaluation {
-  bool valid = false;  // false: non-finite state, kept out of the archive
-  double fitness = 0;
-  double final_x = 0;  // m, COM displacement from the start, world
-  double final_y = 0;
-  double final_yaw = 0;  // rad, heading yaw at the end
-  double heading = 0;    // rad, atan2(final_y, final_x)
-  int cell = 0;          // heading bin
-  int steps = 0;         // SRBD steps simulated
-};
+// The result record of an evaluation: the core's EpisodeOutcome (core/srbd/episode.h), the
+// same type the scalar episode returns.
+using Evaluation = EpisodeOutcome;
 
 class BatchEvaluator {
  public:

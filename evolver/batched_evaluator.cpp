@@ -1,5 +1,7 @@
 #include "evolver/batched_evaluator.h"
 
+#include "core/srbd/policy_io.h"
+
 #include <atomic>
 #include <cmath>
 #include <cstring>
@@ -47,7 +49,7 @@ static_assert(sizeof(Lanes) % sizeof(VF) == 0);
 
 // Per lane, what a perturbed episode of an ensemble ([robust], K > 1) changes: the model error,
 // the push, the input noise and delay (core/srbd/perturbation.h).
-constexpr int kMaxMeasured = 10 + 3 * kMaxFeet;  // network inputs measured from the state
+constexpr int kMaxMeasured = policy_num_measured_inputs(kMaxFeet);  // network inputs measured from the state
 struct alignas(64) RobustLanes {
   VF inv_mass, weight;      // 1/m', m' g
   VF i_scale, inv_i_scale;  // of the inertia
@@ -214,23 +216,24 @@ uint32_t BatchedKernel::step(Lanes& s, RobustLanes* rl, const Slot* w, VI& inval
                              VI& terminated) const {
   const int n = kFeet ? kFeet : this->n;
   // --- 1. network input from s_t (PolicyRunner::inputs) and the network (policy_forward).
-  const int NI = kFeet ? 10 + 4 * kFeet : shape.num_inputs;
+  const int NI = kFeet ? policy_num_inputs(kFeet) : shape.num_inputs;
   const int NH = kHidden ? kHidden : shape.num_hidden;
-  const int NO = kFeet ? 3 * kFeet : shape.num_outputs;
+  const int NO = kFeet ? policy_num_outputs(kFeet) : shape.num_outputs;
   VF in[kMaxPolicyInputs + 1];
-  in[0] = s.pz - z_start;
-  in[1] = s.vx, in[2] = s.vy, in[3] = s.vz;
-  in[4] = s.ea, in[5] = s.eb, in[6] = s.ec;
-  in[7] = s.wx, in[8] = s.wy, in[9] = s.wz;
+  in[kPolicyInputHeight] = s.pz - z_start;
+  in[kPolicyInputVelocity] = s.vx, in[kPolicyInputVelocity + 1] = s.vy;
+  in[kPolicyInputVelocity + 2] = s.vz;
+  in[kPolicyInputEuler] = s.ea, in[kPolicyInputEuler + 1] = s.eb, in[kPolicyInputEuler + 2] = s.ec;
+  in[kPolicyInputOmega] = s.wx, in[kPolicyInputOmega + 1] = s.wy, in[kPolicyInputOmega + 2] = s.wz;
   const float inv_T = 1.0f / static_cast<float>(T);
   for (int i = 0; i < n; ++i) {
-    in[10 + 3 * i] = s.off_x[i];
-    in[11 + 3 * i] = s.off_y[i];
-    in[12 + 3 * i] = s.off_z[i];
-    in[10 + 3 * n + i] = simd::to_float(s.phase[i]) * inv_T;
+    in[policy_input_foot_offset(i)] = s.off_x[i];
+    in[policy_input_foot_offset(i) + 1] = s.off_y[i];
+    in[policy_input_foot_offset(i) + 2] = s.off_z[i];
+    in[policy_input_phase(n, i)] = simd::to_float(s.phase[i]) * inv_T;
   }
   if constexpr (kRobust) {
-    const int M = 10 + 3 * n;  // measured inputs (the phases are the controller's clock)
+    const int M = policy_num_measured_inputs(n);  // measured inputs (the phases are the controller's clock)
     if (noise) {
       const simd::VU key = reinterpret_cast<simd::VU>(rl->noise_key);
       const simd::VU stepu = reinterpret_cast<simd::VU>(s.steps) * 0x9E3779B1u;
@@ -304,8 +307,9 @@ uint32_t BatchedKernel::step(Lanes& s, RobustLanes* rl, const Slot* w, VI& inval
   for (int i = 0; i < n; ++i) dfz_att[i] = VF{};
   if (vertical) {
     // df = A^T (A A^T + 0.01 I)^-1 (tau_x, tau_y, 0), columns (r_y, -r_x, 1) of stance feet.
-    VF m00 = splat(0.01f), m01 = VF{}, m02 = VF{}, m11 = splat(0.01f), m12 = VF{};
-    const VF m22 = n_stance + 0.01f;
+    constexpr float reg = static_cast<float>(kAttitudeVerticalRegularisation);
+    VF m00 = splat(reg), m01 = VF{}, m02 = VF{}, m11 = splat(reg), m12 = VF{};
+    const VF m22 = n_stance + reg;
     for (int i = 0; i < n; ++i) {
       const VF ay = st[i] * ry[i], ax = st[i] * rx[i];
       m00 += ay * ry[i];
@@ -334,13 +338,14 @@ uint32_t BatchedKernel::step(Lanes& s, RobustLanes* rl, const Slot* w, VI& inval
     tau_z = -yaw_kd * (R[6] * s.wx + R[7] * s.wy + R[8] * s.wz);
     VF r2 = VF{};
     for (int i = 0; i < n; ++i) r2 += st[i] * (rx[i] * rx[i] + ry[i] * ry[i]);
-    const VI use = r2 > 1e-6f;
+    const VI use = r2 > static_cast<float>(kYawDamperMinLever2_m2);
     inv_r2 = select(use, 1.0f / select(use, r2, splat(1.0f)), VF{});
   }
   const VI any_stance = n_stance > 0.0f;
   const VF inv_ns = select(any_stance, 1.0f / select(any_stance, n_stance, splat(1.0f)), VF{});
   const VF dfz = (mass * (-h_kp * (s.pz - z_start) - h_kd * s.vz)) * inv_ns;
-  const VF inv_nsh = inv_ns / vmax(s.pz, splat(0.1f));  // foot z = 0: h = max(0.1, z)
+  const VF inv_nsh =
+      inv_ns / vmax(s.pz, splat(static_cast<float>(kAttitudeMinLever_m)));  // foot z = 0: h = max(0.1, z)
   const VF tx_share = -tau_y * inv_nsh, ty_share = tau_x * inv_nsh;
   const VF yaw_x = -tau_z * inv_r2, yaw_y = tau_z * inv_r2;
 
@@ -360,9 +365,9 @@ uint32_t BatchedKernel::step(Lanes& s, RobustLanes* rl, const Slot* w, VI& inval
     mu_l = rl->mu;
   }
   for (int i = 0; i < n; ++i) {
-    const VF fz_net = f0 * (1.0f + residual * out[3 * i + 2]);
-    const VF fxh = ft_scale * fz_net * out[3 * i + 0];
-    const VF fyh = ft_scale * fz_net * out[3 * i + 1];
+    const VF fz_net = f0 * (1.0f + residual * out[policy_output(i, 2)]);
+    const VF fxh = ft_scale * fz_net * out[policy_output(i, 0)];
+    const VF fyh = ft_scale * fz_net * out[policy_output(i, 1)];
     VF wx = s.cos_yaw * fxh - s.sin_yaw * fyh;
     VF wy = s.sin_yaw * fxh + s.cos_yaw * fyh;
     VF wz = fz_net;

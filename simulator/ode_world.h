@@ -23,6 +23,7 @@
 #include <string>
 #include <vector>
 
+#include "core/robot/gravity.h"
 #include "core/robot/robot_model.h"
 
 static_assert(sizeof(dReal) == 8, "evoloco needs ODE built in double precision");
@@ -39,17 +40,17 @@ enum class Stepper { kStep, kQuickStep };  // dWorldStep (exact LCP) or dWorldQu
 struct WorldParams {
   double dt_s = 0.001;  // s, physics step
   Stepper stepper = Stepper::kStep;
-  int quick_iterations = 20;                   // dWorldQuickStep iterations
-  Eigen::Vector3d gravity_world{0, 0, -9.81};  // m/s^2
-  double world_cfm = 1e-10;                    // constraint force mixing of joints
-  double world_erp = 0.2;                      // error reduction of joints
-  double mu = 1.0;                             // Coulomb friction coefficient foot/trunk - ground
-  double contact_cfm = 1e-5;                   // contact softness (CFM)
-  double contact_erp = 0.2;                    // contact error reduction
-  double surface_layer_m = 0.001;              // m, allowed penetration before correction
-  double max_correcting_vel = 1.0;             // m/s, cap on contact correction velocity
-  int max_contacts_per_pair = 4;               // contact points per geom pair
-  bool joint_limits = true;                    // hinge stops at the URDF limits
+  int quick_iterations = 20;                               // dWorldQuickStep iterations
+  Eigen::Vector3d gravity_world{0, 0, -kStandardGravity};  // m/s^2
+  double world_cfm = 1e-10;                                // constraint force mixing of joints
+  double world_erp = 0.2;                                  // error reduction of joints
+  double mu = 1.0;                  // Coulomb friction coefficient foot/trunk - ground
+  double contact_cfm = 1e-5;        // contact softness (CFM)
+  double contact_erp = 0.2;         // contact error reduction
+  double surface_layer_m = 0.001;   // m, allowed penetration before correction
+  double max_correcting_vel = 1.0;  // m/s, cap on contact correction velocity
+  int max_contacts_per_pair = 4;    // contact points per geom pair
+  bool joint_limits = true;         // hinge stops at the URDF limits
   // A payload fixed to the trunk that only the simulator knows about (model error): a solid
   // 0.2 x 0.2 x 0.1 m box of this mass whose centre is at payload_offset_trunk (trunk frame).
   double payload_mass_kg = 0;

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "core/robot/gravity.h"
+
 namespace evoloco {
 
 void add_simulator_options(po::options_description& options) {
@@ -14,14 +16,14 @@ void add_simulator_options(po::options_description& options) {
       "step (dWorldStep, exact) or quick (dWorldQuickStep, iterative)")(
       "physics.quick_iterations", po::value<int>()->default_value(20),
       "iterations of dWorldQuickStep")(
-      "physics.gravity", po::value<double>()->default_value(9.81, "9.81"), "m/s^2, along -z")(
-      "physics.world_cfm", po::value<double>()->default_value(1e-10, "1e-10"),
-      "joint constraint CFM")("physics.world_erp", po::value<double>()->default_value(0.2, "0.2"),
-                              "joint error reduction")("physics.joint_limits",
-                                                       po::value<bool>()->default_value(true),
-                                                       "hinge stops at the URDF joint limits")(
-      "contact.mu", po::value<double>()->default_value(1.0, "1.0"),
-      "Coulomb friction coefficient with the ground")(
+      "physics.gravity", po::value<double>()->default_value(kStandardGravity, "9.81"),
+      "m/s^2, along -z")("physics.world_cfm", po::value<double>()->default_value(1e-10, "1e-10"),
+                         "joint constraint CFM")(
+      "physics.world_erp", po::value<double>()->default_value(0.2, "0.2"), "joint error reduction")(
+      "physics.joint_limits", po::value<bool>()->default_value(true),
+      "hinge stops at the URDF joint limits")("contact.mu",
+                                              po::value<double>()->default_value(1.0, "1.0"),
+                                              "Coulomb friction coefficient with the ground")(
       "contact.soft_cfm", po::value<double>()->default_value(1e-5, "1e-5"),
       "contact softness (CFM)")("contact.soft_erp", po::value<double>()->default_value(0.2, "0.2"),
                                 "contact error reduction")(

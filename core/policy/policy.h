@@ -12,10 +12,13 @@
 #include <array>
 #include <span>
 
+#include "core/srbd/gait.h"
+#include "core/srbd/policy_io.h"
+
 namespace evoloco {
 
-inline constexpr int kMaxPolicyInputs = 10 + 4 * 8;  // 10 + 4 per foot, up to kMaxFeet
-inline constexpr int kMaxPolicyOutputs = 3 * 8;
+inline constexpr int kMaxPolicyInputs = policy_num_inputs(kMaxFeet);  // core/srbd/policy_io.h
+inline constexpr int kMaxPolicyOutputs = policy_num_outputs(kMaxFeet);
 inline constexpr int kMaxPolicyHidden = 32;
 
 struct PolicyShape {
@@ -24,7 +27,7 @@ struct PolicyShape {
   int num_outputs = 12;
 
   static PolicyShape for_feet(int num_feet, int num_hidden = 5) {
-    return {10 + 4 * num_feet, num_hidden, 3 * num_feet};
+    return {policy_num_inputs(num_feet), num_hidden, policy_num_outputs(num_feet)};
   }
   int num_params() const { return num_hidden * (num_inputs + 1) + num_outputs * (num_hidden + 1); }
   bool operator==(const PolicyShape&) const = default;

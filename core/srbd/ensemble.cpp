@@ -10,7 +10,7 @@ namespace evoloco {
 void PerturbedStepper::operator()(SrbdState& s, FootForces* applied) {
   const PolicyShape& shape = runner_.shape();
   const int n = truth_.num_feet();
-  const int measured = 10 + 3 * n;  // state inputs; the phases follow
+  const int measured = policy_num_measured_inputs(n);  // state inputs; the phases follow
   std::array<double, kMaxPolicyInputs> in;
   runner_.inputs(s, in);
   if (d_.has_noise()) {

@@ -51,14 +51,21 @@ struct EpisodeSums {
   int lost_steps = 0;  // steps not run after a terminating violation
 };
 
-struct EpisodeResult {
-  bool valid = false;  // false: the state became non-finite
+/// The outcome of one evaluation (an episode, or an ensemble's combination of episodes): all
+/// that MAP-Elites and the archive need. The one result record of both evaluators (the
+/// evolver's `Evaluation` is this type); the scalar episode adds its diagnostics below.
+struct EpisodeOutcome {
+  bool valid = false;  ///< false: the state became non-finite (kept out of the archive)
   double fitness = 0;
-  double final_x = 0, final_y = 0;  // m, displacement of the COM from the start, world
-  double final_yaw = 0;             // rad, heading yaw at the end
-  double heading = 0;               // rad, atan2(final_y, final_x)
-  int cell = 0;
-  int steps = 0;            // steps simulated
+  double final_x = 0, final_y = 0;  ///< m, displacement of the COM from the start, world
+  double final_yaw = 0;             ///< rad, heading yaw at the end, atan2(R10, R00)
+  double heading = 0;               ///< rad, atan2(final_y, final_x)
+  int cell = 0;                     ///< heading bin
+  int steps = 0;                    ///< steps simulated
+};
+
+/// A scalar episode's outcome plus what only the scalar reference reports.
+struct EpisodeResult : EpisodeOutcome {
   bool terminated = false;  // ended early by a rule
   EpisodeSums sums;         // of the episode (valid only), fallen_steps including the margin
 };

@@ -1,5 +1,7 @@
 #include "core/srbd/perturbation.h"
 
+#include "core/srbd/policy_io.h"
+
 #include <cmath>
 #include <cstring>
 #include <numbers>
@@ -188,11 +190,11 @@ SrbdState perturbed_initial_state(const SrbdModel& model, const Perturbation& d)
 }
 
 double input_noise_sd(const Perturbation& d, int j, int n) {
-  if (j == 0) return d.noise_position;
-  if (j < 4) return d.noise_velocity;
-  if (j < 7) return d.noise_angle;
-  if (j < 10) return d.noise_rate;
-  if (j < 10 + 3 * n) return d.noise_position;
+  if (j == kPolicyInputHeight) return d.noise_position;
+  if (j < kPolicyInputEuler) return d.noise_velocity;
+  if (j < kPolicyInputOmega) return d.noise_angle;
+  if (j < kPolicyBodyInputs) return d.noise_rate;
+  if (j < policy_num_measured_inputs(n)) return d.noise_position;
   return 0;
 }
 

@@ -1,5 +1,7 @@
 #include "core/srbd/policy_runner.h"
 
+#include "core/srbd/policy_io.h"
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -22,17 +24,17 @@ PolicyRunner::PolicyRunner(const SrbdModel& model, const ForceMapping& mapping, 
 void PolicyRunner::inputs(const SrbdState& s, std::span<double> in) const {
   const int n = model_.num_feet();
   const Eigen::Vector3d e = euler_xyz(s.R_world_body);
-  in[0] = s.p_world.z() - model_.parameters().start_height;
+  in[kPolicyInputHeight] = s.p_world.z() - model_.parameters().start_height;
   for (int k = 0; k < 3; ++k) {
-    in[1 + k] = s.v_world[k];
-    in[4 + k] = e[k];
-    in[7 + k] = s.omega_body[k];
+    in[kPolicyInputVelocity + k] = s.v_world[k];
+    in[kPolicyInputEuler + k] = e[k];
+    in[kPolicyInputOmega + k] = s.omega_body[k];
   }
   const int T = model_.gait().cycle_steps;
   for (int i = 0; i < n; ++i) {
     const Eigen::Vector3d r = model_.foot_offset_body(s, i);
-    for (int k = 0; k < 3; ++k) in[10 + 3 * i + k] = r[k];
-    in[10 + 3 * n + i] = static_cast<double>(s.feet[i].phase % T) / T;
+    for (int k = 0; k < 3; ++k) in[policy_input_foot_offset(i) + k] = r[k];
+    in[policy_input_phase(n, i)] = static_cast<double>(s.feet[i].phase % T) / T;
   }
 }
 
@@ -60,7 +62,8 @@ void PolicyRunner::forces_from_outputs(const SrbdState& s, std::span<const doubl
       const Eigen::Vector3d r = s.feet[i].position_world - s.p_world;
       A.col(i) << r.y(), -r.x(), 1.0;  // torque (r_y f, -r_x f) and the sum of the forces
     }
-    const Eigen::Matrix3d AAt = A * A.transpose() + 0.01 * Eigen::Matrix3d::Identity();
+    const Eigen::Matrix3d AAt =
+        A * A.transpose() + kAttitudeVerticalRegularisation * Eigen::Matrix3d::Identity();
     const Eigen::Vector3d b(tau_xy.x(), tau_xy.y(), 0.0);
     const Eigen::Matrix<double, kMaxFeet, 1> df = A.transpose() * AAt.ldlt().solve(b);
     Eigen::Vector2d given = Eigen::Vector2d::Zero();
@@ -87,17 +90,17 @@ void PolicyRunner::forces_from_outputs(const SrbdState& s, std::span<const doubl
           n_stance;
   }
   for (int i = 0; i < model_.num_feet(); ++i) {
-    const double fz = f0_ * (1.0 + mapping_.residual * out[3 * i + 2]);
-    const double fx_h = ft_scale * fz * out[3 * i + 0];
-    const double fy_h = ft_scale * fz * out[3 * i + 1];
+    const double fz = f0_ * (1.0 + mapping_.residual * out[policy_output(i, 2)]);
+    const double fx_h = ft_scale * fz * out[policy_output(i, 0)];
+    const double fy_h = ft_scale * fz * out[policy_output(i, 1)];
     wanted[i] = Eigen::Vector3d(c * fx_h - sn * fy_h, sn * fx_h + c * fy_h, fz);
     if (n_stance > 0 && s.feet[i].stance) {
       // A tangential force f at a foot h below the COM gives the torque (h f_y, -h f_x).
-      const double h = std::max(0.1, s.p_world.z() - s.feet[i].position_world.z());
+      const double h = std::max(kAttitudeMinLever_m, s.p_world.z() - s.feet[i].position_world.z());
       wanted[i].x() += -tau_xy.y() / (n_stance * h);
       wanted[i].y() += tau_xy.x() / (n_stance * h);
       wanted[i].z() += dfz + dfz_att[i];
-      if (r2_sum > 1e-6) {
+      if (r2_sum > kYawDamperMinLever2_m2) {
         const Eigen::Vector3d r = s.feet[i].position_world - s.p_world;
         wanted[i].x() += -tau_z * r.y() / r2_sum;
         wanted[i].y() += tau_z * r.x() / r2_sum;

@@ -3,7 +3,7 @@
 // state, turns the network outputs into wanted foot forces and steps the model. The evolver's
 // episodes and the controller's reference both go through this class.
 //
-// Input s (10 + 4 n values): z - z_start, v_world (3), Euler XYZ (3), omega_body (3), then per
+// Input s (10 + 4 n values, layout and constants in core/srbd/policy_io.h): z - z_start, v_world (3), Euler XYZ (3), omega_body (3), then per
 // foot the offset of the foot from its nominal point in body axes R^T (p_i - p_b) - r_nom_i (3),
 // then per foot the gait phase (phase_i mod T) / T in [0, 1).
 // Outputs o (3 per foot, each in (-1, 1)): normal force f_z = F0 (1 + residual o_z) with the

@@ -16,6 +16,7 @@
 #include <array>
 #include <vector>
 
+#include "core/robot/gravity.h"
 #include "core/srbd/gait.h"
 #include "core/srbd/leg_model.h"
 
@@ -36,11 +37,11 @@ inline std::array<Eigen::Vector3d, kMaxFeet> zero_per_foot() {
 // Choices of the model that are not the robot's geometry (config section [model]).
 struct SrbdOptions {
   double dt_s = 0.01;
-  double gravity = 9.81;            // m/s^2, along -z
-  double mu = 1.0;                  // friction coefficient (pyramid)
-  double normal_force_min = 0.0;    // N, per stance foot
-  double normal_force_max = 250.0;  // N, per stance foot (what 40 N m joints can push)
-  double k_foot_s = 0.4;            // s, Raibert gain
+  double gravity = kStandardGravity;  // m/s^2, along -z
+  double mu = 1.0;                    // friction coefficient (pyramid)
+  double normal_force_min = 0.0;      // N, per stance foot
+  double normal_force_max = 250.0;    // N, per stance foot (what 40 N m joints can push)
+  double k_foot_s = 0.4;              // s, Raibert gain
   Eigen::Vector3d box_half_extent{0.15, 0.10, 0.10};  // m, foot box around nominal, body axes
   bool unload_outside_box = true;      // a stance foot outside its box exerts no force
   double start_height_offset_m = 0.0;  // start the COM this much above the nominal height

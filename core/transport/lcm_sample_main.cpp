@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <thread>
 
+#include "core/robot/gravity.h"
 #include "core/robot/robot_model.h"
 #include "core/transport/lcm_bus.h"
 
@@ -47,7 +48,8 @@ int main(int argc, char** argv) {
     state.num_feet = robot.num_legs();
     state.foot_names = robot.foot_names();
     state.foot_contact.assign(state.num_feet, true);
-    const double weight_per_foot = robot.srbd_parameters().mass * 9.81 / state.num_feet;
+    const double weight_per_foot =
+        robot.srbd_parameters().mass * evoloco::kStandardGravity / state.num_feet;
     state.foot_force_world.assign(state.num_feet, {0.0, 0.0, weight_per_foot});
     state.last_command_seq = -1;
 
