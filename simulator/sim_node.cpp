@@ -1,5 +1,7 @@
 #include "simulator/sim_node.h"
 
+#include "core/timing/monotonic_clock.h"
+
 #include <poll.h>
 #include <time.h>
 
@@ -17,12 +19,6 @@ timespec to_timespec(int64_t ns) {
   return {static_cast<time_t>(ns / 1'000'000'000), static_cast<long>(ns % 1'000'000'000)};
 }
 }  // namespace
-
-int64_t monotonic_ns() {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
-}
 
 SimNode::SimNode(Simulator& sim, LcmBus& bus, const NodeOptions& options)
     : sim_(sim), bus_(bus), options_(options) {

@@ -67,7 +67,7 @@ class SimNode {
   bool answered_ = false;
   int64_t commands_ = 0;
   int64_t accepted_ = 0;
-  int64_t reported_drops_ = 0;  // bus drops already named in reject_text
+  int64_t reported_drops_ = 0;      // bus drops already named in reject_text
   int64_t controls_nonfinite_ = 0;  // SIM_CONTROL refused for a NaN or Inf value
   int64_t published_ = 0;
   int64_t late_answers_ = 0;  // lockstep: commands answering another state than the awaited one
@@ -80,7 +80,5 @@ class SimNode {
   int64_t max_late_ns_ = 0;
   int64_t steps_ = 0;
 };
-
-int64_t monotonic_ns();
 
 }  // namespace evoloco

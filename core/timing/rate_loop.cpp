@@ -4,12 +4,6 @@
 
 namespace evoloco {
 
-int64_t monotonic_ns() {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
-}
-
 RateLoop::RateLoop(double period_s)
     : period_ns_(static_cast<int64_t>(period_s * 1e9 + 0.5)), next_ns_(monotonic_ns()) {}
 

@@ -8,9 +8,9 @@
 #include <cstdint>
 #include <ctime>
 
-namespace evoloco {
+#include "core/timing/monotonic_clock.h"  // monotonic_ns, the loop's clock
 
-int64_t monotonic_ns();
+namespace evoloco {
 
 class RateLoop {
  public:

@@ -1,5 +1,7 @@
 #include "tools/faults/lcm_relay.h"
 
+#include "core/timing/monotonic_clock.h"
+
 #include <poll.h>
 #include <time.h>
 
@@ -12,12 +14,6 @@
 namespace evoloco {
 
 namespace {
-
-int64_t now_ns() {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
-}
 
 // FNV-1a: a channel's stream seed that is the same in every build (std::hash is not).
 uint64_t fnv1a(const std::string& s) {
@@ -115,7 +111,7 @@ void LcmRelay::forward(const lcm::ReceiveBuffer& rb, const std::string& channel,
     send(to_robot, channel, rb.data, rb.data_size);
     return;
   }
-  const int64_t now = now_ns();
+  const int64_t now = monotonic_ns();
   if (now < blackout_until_ns_) {
     ++st.blacked_out;
     return;
@@ -158,12 +154,13 @@ void LcmRelay::release_due(int64_t now) {
 }
 
 void LcmRelay::start_blackout() {
-  blackout_until_ns_ = now_ns() + static_cast<int64_t>(std::llround(options_.blackout_ms * 1e6));
+  blackout_until_ns_ =
+      monotonic_ns() + static_cast<int64_t>(std::llround(options_.blackout_ms * 1e6));
   ++blackouts_;
 }
 
 void LcmRelay::spin(int timeout_ms) {
-  int64_t now = now_ns();
+  int64_t now = monotonic_ns();
   release_due(now);
   int wait_ms = timeout_ms;
   if (!held_.empty()) {
@@ -183,13 +180,13 @@ void LcmRelay::spin(int timeout_ms) {
   }
   while (control_.handleTimeout(0) > 0) {
   }
-  now = now_ns();
+  now = monotonic_ns();
   release_due(now);
   if (!held_.empty() && held_.top().release_ns - now < 1'000'000) {
     const int64_t ns = std::max<int64_t>(held_.top().release_ns - now, 0);
     const timespec ts{0, static_cast<long>(ns)};
     nanosleep(&ts, nullptr);
-    release_due(now_ns());
+    release_due(monotonic_ns());
   }
 }
 

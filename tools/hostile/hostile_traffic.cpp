@@ -12,6 +12,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "core/timing/monotonic_clock.h"
 #include "core/transport/message_codec.h"
 
 namespace evoloco {
@@ -280,9 +281,7 @@ SprayReport HostileSprayer::run(const volatile std::sig_atomic_t& stop) {
   for (const auto& c : options_.channels) report.sent[c] = {};
   const int64_t total = static_cast<int64_t>(std::llround(options_.rate_hz * options_.duration_s));
   const double period_ns = 1e9 / options_.rate_hz;
-  timespec t0{};
-  clock_gettime(CLOCK_MONOTONIC, &t0);
-  const int64_t start_ns = int64_t{t0.tv_sec} * 1'000'000'000 + t0.tv_nsec;
+  const int64_t start_ns = monotonic_ns();
   for (int64_t i = 0; i < total && !stop; ++i) {
     const int64_t due_ns = start_ns + static_cast<int64_t>(static_cast<double>(i) * period_ns);
     const timespec due{static_cast<time_t>(due_ns / 1'000'000'000),
@@ -300,9 +299,7 @@ SprayReport HostileSprayer::run(const volatile std::sig_atomic_t& stop) {
     ++report.sent[channel][static_cast<size_t>(kind)];
     ++report.total;
   }
-  timespec t1{};
-  clock_gettime(CLOCK_MONOTONIC, &t1);
-  report.wall_s = (int64_t{t1.tv_sec} * 1'000'000'000 + t1.tv_nsec - start_ns) * 1e-9;
+  report.wall_s = static_cast<double>(monotonic_ns() - start_ns) * 1e-9;
   report.real_messages_seen = real_seen_;
   return report;
 }

@@ -28,12 +28,6 @@ bool finite_all(const std::vector<double>& v) {
 
 }  // namespace
 
-int64_t checker_monotonic_us() {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<int64_t>(ts.tv_sec) * 1'000'000 + ts.tv_nsec / 1000;
-}
-
 RobotChecker::RobotChecker(LcmBus& bus, const CheckOptions& options) : bus_(bus), o_(options) {
   sub_ = bus_.subscribe<robot_state_t>("ROBOT_STATE",
                                        [this](const robot_state_t& s, int64_t) { on_state(s); });
@@ -42,7 +36,7 @@ RobotChecker::RobotChecker(LcmBus& bus, const CheckOptions& options) : bus_(bus)
 }
 
 void RobotChecker::on_state(const robot_state_t& s) {
-  states_.push_back({s, checker_monotonic_us()});
+  states_.push_back({s, monotonic_us()});
   if (!have_state_) {
     have_state_ = true;
     first_ = s;
@@ -52,12 +46,12 @@ void RobotChecker::on_state(const robot_state_t& s) {
 long RobotChecker::pump(double duration_s, const Maker& make,
                         const std::function<bool(const Received&)>& until) {
   const int64_t period_us = std::max<int64_t>(1, std::llround(1e6 / o_.command_rate_hz));
-  int64_t now = checker_monotonic_us();
+  int64_t now = monotonic_us();
   const int64_t end = now + std::llround(duration_s * 1e6);
   int64_t next_send = now;
   pollfd pfd{bus_.fileno(), POLLIN, 0};
   while (true) {
-    now = checker_monotonic_us();
+    now = monotonic_us();
     if (now >= end) return -1;
     if (make && have_state_ && now >= next_send) {
       send(make());
@@ -106,15 +100,14 @@ void RobotChecker::send(const joint_command_t& cmd) {
   } else {
     bus_.publish("ROBOT_COMMAND", cmd);
   }
-  last_send_us_ = checker_monotonic_us();
+  last_send_us_ = monotonic_us();
 }
 
 double RobotChecker::law(int i, const robot_state_t& s) const {
-  double tau = kTauFfBase + kTauFfStep * i + o_.kp * (q_des_[i] - s.q[i]) + o_.kd * (0.0 - s.qd[i]);
-  if (static_cast<int>(o_.effort_limits.size()) == n_ && o_.effort_limits[i] > 0) {
-    tau = std::clamp(tau, -o_.effort_limits[i], o_.effort_limits[i]);
-  }
-  return tau;
+  const double tau = joint_impedance_torque(kTauFfBase + kTauFfStep * i, o_.kp, q_des_[i], s.q[i],
+                                            o_.kd, 0.0, s.qd[i]);
+  const bool known = static_cast<int>(o_.effort_limits.size()) == n_;
+  return clamp_joint_torque(tau, known ? o_.effort_limits[i] : kNoTorqueLimit);
 }
 
 double RobotChecker::law_error(const robot_state_t& prev, const robot_state_t& s) const {
@@ -142,7 +135,7 @@ bool RobotChecker::dissipative(const robot_state_t& prev, const robot_state_t& s
 }
 
 CheckResult RobotChecker::check_startup() {
-  const int64_t t0 = checker_monotonic_us();
+  const int64_t t0 = monotonic_us();
   pump(o_.startup_timeout_s, nullptr, [](const Received&) { return true; });
   if (!have_state_) {
     const ChannelCounts c = bus_.counts("ROBOT_STATE");
@@ -333,7 +326,7 @@ CheckResult RobotChecker::check_clamp() {
   size_t n = 0, ok = 0, acted = 0;
   double worst = 0;
   const auto raw = [&](const robot_state_t& at) {
-    return over + o_.kp * (q_des_[0] - at.q[0]) - o_.kd * at.qd[0];
+    return joint_impedance_torque(over, o_.kp, q_des_[0], at.q[0], o_.kd, 0.0, at.qd[0]);
   };
   for (size_t i = std::max<size_t>(i0, 1); i < states_.size(); ++i) {
     const robot_state_t& s = states_[i].state;
@@ -344,8 +337,8 @@ CheckResult RobotChecker::check_clamp() {
     ++n;
     // The law before the clamp, at the state the robot used (previous or same).
     const double raw_prev = raw(states_[i - 1].state), raw_same = raw(s);
-    const double err = std::min(std::abs(s.tau[0] - std::clamp(raw_prev, -limit, limit)),
-                                std::abs(s.tau[0] - std::clamp(raw_same, -limit, limit)));
+    const double err = std::min(std::abs(s.tau[0] - clamp_joint_torque(raw_prev, limit)),
+                                std::abs(s.tau[0] - clamp_joint_torque(raw_same, limit)));
     worst = std::max(worst, err);
     const bool must_clamp = std::min(raw_prev, raw_same) > limit + 1;
     if (must_clamp) ++acted;
@@ -376,7 +369,7 @@ CheckResult RobotChecker::check_rejection(const std::string& name, int32_t robot
     const Wire w = wire(bad);
     bad.seq = w.seq;
     bus_.publish_raw("ROBOT_COMMAND", w.bytes.data(), w.bytes.size());
-    last_send_us_ = checker_monotonic_us();
+    last_send_us_ = monotonic_us();
   } else {
     send(bad);
   }

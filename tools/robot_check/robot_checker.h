@@ -21,6 +21,8 @@
 #include <string>
 #include <vector>
 
+#include "core/robot/joint_impedance.h"
+#include "core/timing/monotonic_clock.h"
 #include "core/transport/lcm_bus.h"
 
 namespace evoloco {
@@ -121,7 +123,5 @@ class RobotChecker {
 // Prints "PASS|FAIL  name  detail" rows and a summary line.
 void print_table(const std::vector<CheckResult>& rows, std::FILE* out);
 bool all_passed(const std::vector<CheckResult>& rows);
-
-int64_t checker_monotonic_us();
 
 }  // namespace evoloco

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "core/robot/robot_model.h"
+#include "core/timing/monotonic_clock.h"
 #include "core/transport/lcm_bus.h"
 
 namespace {
@@ -22,12 +23,6 @@ namespace {
 volatile std::sig_atomic_t g_stop = 0;
 void on_signal(int) {
   g_stop = 1;
-}
-
-int64_t now_us() {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<int64_t>(ts.tv_sec) * 1'000'000 + ts.tv_nsec / 1000;
 }
 
 bool finite(const std::vector<double>& v) {
@@ -114,7 +109,7 @@ int main(int argc, char** argv) {
     s.flags &= ~robot_state_t::FLAG_CMD_REJECTED;
     in_force = c;
     have = true;
-    accepted_at = now_us();
+    accepted_at = monotonic_us();
     s.last_command_seq = c.seq;
   };
   auto sub = bus.subscribe<joint_command_t>("ROBOT_COMMAND", on_command);
@@ -132,7 +127,7 @@ int main(int argc, char** argv) {
     clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &next, nullptr);
     while (bus.handle_timeout_ms(0) > 0) {
     }
-    const bool tripped = !have || (flaw != "no-watchdog" && now_us() - accepted_at > 20'000);
+    const bool tripped = !have || (flaw != "no-watchdog" && monotonic_us() - accepted_at > 20'000);
     for (int i = 0; i < n; ++i) {
       s.tau[i] = tripped || in_force.mode == joint_command_t::MODE_DAMPING
                      ? -2.0 * s.qd[i]
@@ -153,7 +148,7 @@ int main(int argc, char** argv) {
                       : (s.flags & ~robot_state_t::FLAG_WATCHDOG);
     // repeat-seq: every 100th state is published twice with the same seq.
     if (!(flaw == "repeat-seq" && published % 100 == 50)) ++s.seq;
-    s.utime = now_us();
+    s.utime = monotonic_us();
     bus.publish("ROBOT_STATE", s);
     ++published;
   }
