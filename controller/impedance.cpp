@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "core/robot/gravity.h"
+#include "core/robot/joint_impedance.h"
+
 namespace evoloco {
 
 Impedance::Impedance(const RobotModel& robot, ImpedanceGains gains) : gains_(std::move(gains)) {
@@ -18,7 +21,8 @@ Impedance::Impedance(const RobotModel& robot, ImpedanceGains gains) : gains_(std
     Leg leg;
     const unsigned nj = info.chain.getNrOfJoints();
     leg.chain = std::make_unique<KDL::Chain>(info.chain);
-    leg.dyn = std::make_unique<KDL::ChainDynParam>(*leg.chain, KDL::Vector(0, 0, -9.81));
+    leg.dyn =
+        std::make_unique<KDL::ChainDynParam>(*leg.chain, KDL::Vector(0, 0, -kStandardGravity));
     leg.q = KDL::JntArray(nj);
     leg.qdd = KDL::JntArray(nj);
     leg.gravity = KDL::JntArray(nj);
@@ -29,7 +33,7 @@ Impedance::Impedance(const RobotModel& robot, ImpedanceGains gains) : gains_(std
 }
 
 double Impedance::clamp(int joint, double tau) const {
-  return std::clamp(tau, -tau_limit_[joint], tau_limit_[joint]);
+  return clamp_joint_torque(tau, tau_limit_[joint]);
 }
 
 void Impedance::feedforward(const Eigen::VectorXd& q, const Eigen::VectorXd& qdd_d,
@@ -52,7 +56,8 @@ void Impedance::torque(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
                        const Eigen::VectorXd& qdd_d, Eigen::VectorXd& tau) {
   feedforward(q, qdd_d, tau);
   for (int j = 0; j < tau.size(); ++j) {
-    tau[j] = clamp(j, tau[j] + gains_.kp[j] * (q_d[j] - q[j]) + gains_.kd[j] * (qd_d[j] - qd[j]));
+    tau[j] = clamp(j, joint_impedance_torque(tau[j], gains_.kp[j], q_d[j], q[j], gains_.kd[j],
+                                             qd_d[j], qd[j]));
   }
 }
 

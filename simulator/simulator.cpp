@@ -1,5 +1,7 @@
 #include "simulator/simulator.h"
 
+#include "core/robot/joint_impedance.h"
+
 #include <algorithm>
 #include <cmath>
 #include <string>
@@ -248,15 +250,16 @@ void Simulator::compute_torques(int64_t clock_us) {
   if (tripped || command_mode_ == joint_command_t::MODE_DAMPING) {
     tau_ = -params_.damping_kd * qd_;
   } else {
-    tau_ = tau_ff_ + kp_.cwiseProduct(q_des_ - q_) + kd_.cwiseProduct(qd_des_ - qd_);
+    for (int i = 0; i < n_; ++i) {
+      tau_[i] =
+          joint_impedance_torque(tau_ff_[i], kp_[i], q_des_[i], q_[i], kd_[i], qd_des_[i], qd_[i]);
+    }
   }
   torque_clamped_ = false;
   for (int i = 0; i < n_; ++i) {
-    const double limit = robot_.joints()[i].effort_limit;
-    if (limit > 0 && std::abs(tau_[i]) > limit) {
-      tau_[i] = std::copysign(limit, tau_[i]);
-      torque_clamped_ = true;
-    }
+    bool clamped = false;
+    tau_[i] = clamp_joint_torque(tau_[i], robot_.joints()[i].effort_limit, &clamped);
+    torque_clamped_ = torque_clamped_ || clamped;
   }
 }
 
