@@ -3,6 +3,7 @@
 // scratch directories. Child processes are killed (SIGKILL) when their Subprocess is destroyed,
 // so a failing test never leaves processes behind.
 #include <sys/types.h>
+#include <time.h>
 
 #include <chrono>
 #include <filesystem>
@@ -10,28 +11,28 @@
 #include <string>
 #include <vector>
 
+#include "core/process/child_process.h"
+
 namespace evoloco::testing {
 
-class Subprocess {
+// A child process of a test (core/process/child_process.h), killed (SIGKILL) when destroyed.
+class Subprocess : public ChildProcess {
  public:
   // Starts argv[0] (a path) with its arguments; stdout and stderr go to log_file when given
-  // (else they are inherited). Throws std::runtime_error when the program cannot start.
-  explicit Subprocess(std::vector<std::string> argv, const std::filesystem::path& log_file = {});
-  Subprocess(const Subprocess&) = delete;
-  Subprocess& operator=(const Subprocess&) = delete;
-  ~Subprocess();
-
-  pid_t pid() const { return pid_; }
-  bool running();
-  void signal(int sig);
-  // Waits for the exit; returns the exit status (128 + signal when killed), nullopt on timeout.
-  std::optional<int> wait_for(std::chrono::milliseconds timeout);
+  // (else they are inherited). Throws SpawnError (a std::runtime_error) when it cannot start.
+  explicit Subprocess(std::vector<std::string> argv, const std::filesystem::path& log_file = {})
+      : ChildProcess(std::move(argv), options(log_file)) {}
   // SIGTERM, wait up to grace, then SIGKILL. Returns the exit status.
-  int stop(std::chrono::milliseconds grace = std::chrono::milliseconds(2000));
+  int stop(std::chrono::milliseconds grace = std::chrono::milliseconds(2000)) {
+    return ChildProcess::stop(grace);
+  }
 
  private:
-  pid_t pid_ = -1;
-  std::optional<int> status_;
+  static SpawnOptions options(const std::filesystem::path& log_file) {
+    SpawnOptions o;
+    o.log_file = log_file;
+    return o;
+  }
 };
 
 // A project program in build/bin (from $EVOLOCO_BIN_DIR, set by ctest).

@@ -12,10 +12,10 @@
 
 #include <evoloco/policy_select_t.hpp>
 
+#include "core/process/child_process.h"
 #include "core/timing/rate_loop.h"
 #include "core/transport/lcm_bus.h"
 #include "logger/log_reader.h"
-#include "tools/timing/child_process.h"
 #include "tools/timing/stack_probe.h"
 
 namespace evoloco {
@@ -101,7 +101,7 @@ KillRun run_kill_matrix(const KillOptions& o) {
   auto launcher = std::make_unique<ChildProcess>(
       std::vector<std::string>{(o.bin_dir / "evoloco-launch").string(), "--config",
                                launch_ini.string()},
-      launcher_log);
+      logged_child(launcher_log));
   const int64_t step_ns = static_cast<int64_t>(o.step_timeout_s * 1e9);
   const auto spin_until = [&](auto&& pred, int64_t timeout_ns) {
     const int64_t end = monotonic_ns() + timeout_ns;

@@ -12,18 +12,15 @@
 #include <cerrno>
 #include <cstring>
 
+#include "core/process/child_process.h"
+#include "core/timing/monotonic_clock.h"
+
 namespace evoloco {
 
 namespace {
 
 constexpr const char* kProgram = "evoloco-launch";
 constexpr int64_t kRestartDelayNs = 500'000'000;
-
-int64_t now_ns() {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
-}
 
 std::string describe(int wstatus) {
   if (WIFEXITED(wstatus)) return "exit " + std::to_string(WEXITSTATUS(wstatus));
@@ -80,69 +77,26 @@ bool Supervisor::spawn(Child& c) {
     std::fprintf(stderr, "%s: %s: pipe: %s\n", kProgram, c.spec.name.c_str(), std::strerror(errno));
     return false;
   }
-  // An error pipe that exec closes: the child reports a failed exec through it.
-  int err_fds[2];
-  if (pipe2(err_fds, O_CLOEXEC) != 0) {
-    std::fprintf(stderr, "%s: %s: pipe: %s\n", kProgram, c.spec.name.c_str(), std::strerror(errno));
+  // Own group: Ctrl-C reaches only the launcher. A launcher that dies (even by SIGKILL) takes
+  // its children with it: SIGTERM, so they still stop cleanly (the logger closes its log).
+  // Output goes to the launcher's pipe: once the launcher is gone a write must fail (EPIPE),
+  // not kill the process before it has stopped cleanly (reset_signals ignores SIGPIPE).
+  SpawnOptions spawn;
+  spawn.output_fd = fds[1];
+  spawn.stdin_from_null = true;
+  spawn.own_process_group = true;
+  spawn.death_signal = SIGTERM;
+  spawn.reset_signals = true;
+  pid_t pid = -1;
+  try {
+    pid = spawn_process(c.spec.argv, spawn);
+  } catch (const SpawnError& e) {
     close(fds[0]);
     close(fds[1]);
+    std::fprintf(stderr, "%s: %s: %s\n", kProgram, c.spec.name.c_str(), e.what());
     return false;
-  }
-  std::vector<char*> argv;
-  for (auto& a : c.spec.argv) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  const pid_t parent = getpid();
-  // fork + exec instead of posix_spawn: only the child can ask for PR_SET_PDEATHSIG. Between
-  // fork and exec only async-signal-safe calls.
-  const pid_t pid = fork();
-  if (pid == 0) {
-    setpgid(0, 0);  // own group: Ctrl-C reaches only the launcher
-    // A launcher that dies (even by SIGKILL) takes its children with it: SIGTERM, so they
-    // still stop cleanly (the logger closes its log). If it died before this line, exit now.
-    prctl(PR_SET_PDEATHSIG, SIGTERM);
-    if (getppid() != parent) _exit(127);
-    struct sigaction dfl {};
-    dfl.sa_handler = SIG_DFL;
-    for (const int sig : {SIGINT, SIGTERM, SIGUSR1}) sigaction(sig, &dfl, nullptr);
-    // Output goes to the launcher's pipe: once the launcher is gone a write must fail (EPIPE),
-    // not kill the process before it has stopped cleanly (the logger closing its log).
-    struct sigaction ign {};
-    ign.sa_handler = SIG_IGN;
-    sigaction(SIGPIPE, &ign, nullptr);
-    sigset_t none;
-    sigemptyset(&none);
-    sigprocmask(SIG_SETMASK, &none, nullptr);
-    const int null_fd = open("/dev/null", O_RDONLY);
-    if (null_fd >= 0) dup2(null_fd, 0);
-    dup2(fds[1], 1);
-    dup2(fds[1], 2);
-    execv(argv[0], argv.data());
-    const int e = errno;
-    [[maybe_unused]] const ssize_t n = write(err_fds[1], &e, sizeof e);
-    _exit(127);
   }
   close(fds[1]);
-  close(err_fds[1]);
-  int err = pid < 0 ? errno : 0;
-  if (pid > 0) {
-    // Also set the group from this side: no race with a kill(-pid) right after the spawn.
-    setpgid(pid, pid);
-    int child_errno = 0;
-    ssize_t n;
-    while ((n = read(err_fds[0], &child_errno, sizeof child_errno)) < 0 && errno == EINTR) {
-    }
-    if (n == static_cast<ssize_t>(sizeof child_errno)) {
-      err = child_errno;
-      waitpid(pid, nullptr, 0);
-    }
-  }
-  close(err_fds[0]);
-  if (err != 0) {
-    close(fds[0]);
-    std::fprintf(stderr, "%s: %s: cannot start '%s': %s\n", kProgram, c.spec.name.c_str(), argv[0],
-                 std::strerror(err));
-    return false;
-  }
   fcntl(fds[0], F_SETFL, O_NONBLOCK);
   if (c.fd >= 0) close(c.fd);
   c.fd = fds[0];
@@ -214,7 +168,7 @@ bool Supervisor::reap(bool stopping) {
       case ProcessSpec::OnExit::kRestart:
         if (c.restarts < c.spec.max_restarts) {
           ++c.restarts;
-          c.restart_at_ns = now_ns() + kRestartDelayNs;
+          c.restart_at_ns = monotonic_ns() + kRestartDelayNs;
           std::fprintf(stderr, "%s: %s ended (%s): restart %d of %d\n", kProgram,
                        c.spec.name.c_str(), c.last_exit.c_str(), c.restarts, c.spec.max_restarts);
         } else {
@@ -239,12 +193,12 @@ void Supervisor::stop_all() {
     c.restart_at_ns = -1;
     if (c.pid > 0) kill(-c.pid, SIGTERM);
   }
-  const int64_t deadline = now_ns() + static_cast<int64_t>(options_.grace_s * 1e9);
+  const int64_t deadline = monotonic_ns() + static_cast<int64_t>(options_.grace_s * 1e9);
   const auto running = [&] {
     return std::any_of(children_.begin(), children_.end(),
                        [](const Child& c) { return c.pid > 0; });
   };
-  while (running() && now_ns() < deadline) {
+  while (running() && monotonic_ns() < deadline) {
     for (Child& c : children_) read_output(c, false);
     reap(true);
     const timespec ts{0, 10'000'000};
@@ -282,11 +236,11 @@ void Supervisor::summary() const {
 }
 
 int Supervisor::run(const volatile std::sig_atomic_t& stop) {
-  start_ns_ = now_ns();
+  start_ns_ = monotonic_ns();
   bool end = false;
   bool no_start = false;
   while (!stop && !end) {
-    const int64_t now = now_ns();
+    const int64_t now = monotonic_ns();
     if (options_.duration_s > 0 &&
         now - start_ns_ >= static_cast<int64_t>(options_.duration_s * 1e9)) {
       std::fprintf(stderr, "%s: duration of %.1f s reached: stopping\n", kProgram,

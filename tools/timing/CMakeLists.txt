@@ -1,6 +1,6 @@
 # timing: the soft-real-time benchmark of the stack (evoloco-timing-bench) and its parts:
-# sample statistics, a CPU load generator, a bus probe, child processes.
-add_library(timing STATIC child_process.cpp cpu_load.cpp sample_stats.cpp stack_probe.cpp
+# sample statistics, a CPU load generator, a bus probe (child processes: core/process).
+add_library(timing STATIC cpu_load.cpp sample_stats.cpp stack_probe.cpp
                           timing_bench.cpp)
 target_include_directories(timing PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(timing PUBLIC core)

@@ -14,8 +14,8 @@
 
 #include <evoloco/policy_select_t.hpp>
 
+#include "core/process/child_process.h"
 #include "core/timing/rate_loop.h"
-#include "tools/timing/child_process.h"
 #include "tools/timing/cpu_load.h"
 
 namespace evoloco {
@@ -229,19 +229,19 @@ PhaseResult run_phase(const BenchOptions& o, const std::string& name, int load_w
                                         "--fifo-priority",
                                         prio};
     relay_args.insert(relay_args.end(), o.relay_args.begin(), o.relay_args.end());
-    relay = std::make_unique<ChildProcess>(relay_args, relay_log);
+    relay = std::make_unique<ChildProcess>(relay_args, logged_child(relay_log));
     for (size_t i = 0; i < sim_args.size(); ++i)
       if (sim_args[i] == "--lcm.url") sim_args[i + 1] = o.robot_url;
   }
   sim_args.insert(sim_args.end(), o.simulator_args.begin(), o.simulator_args.end());
-  ChildProcess sim(sim_args, sim_log);
+  ChildProcess sim(sim_args, logged_child(sim_log));
   if (o.simulator_cpu >= 0) {
     cpu_set_t set;
     CPU_ZERO(&set);
     CPU_SET(o.simulator_cpu, &set);
     sched_setaffinity(sim.pid(), sizeof set, &set);  // checked below through scheduling_of
   }
-  ChildProcess ctrl(ctrl_args, ctrl_log);
+  ChildProcess ctrl(ctrl_args, logged_child(ctrl_log));
 
   const auto stop_relay = [&] {
     if (!relay) return;
