@@ -10,6 +10,14 @@ namespace evoloco {
 
 namespace {
 constexpr double kPi = 3.14159265358979323846;
+// mode_time_s_ is a sum of dt, so the first tick of a mode is mode_time_s_ <= this many dt.
+constexpr double kFirstTickOfMode_ticks = 1.5;
+// s in stand before a queued walk starts (the stand-up's last motion settles).
+constexpr double kStandBeforeWalk_s = 0.2;
+// s the stop blend lasts beyond the longest swing still under way.
+constexpr double kStopAfterSwing_s = 0.05;
+// s, shortest time a swing foot of a stop gets to reach its foothold.
+constexpr double kStopMinLanding_s = 0.1;
 
 // Quintic smooth step on [0, 1] and its derivatives (per unit of s).
 struct Blend {
@@ -77,17 +85,15 @@ Controller::Controller(const RobotModel& robot, const ControllerParams& params)
 Controller::~Controller() = default;
 
 void Controller::set_archive(const archive_t& archive) {
-  if (archive.num_outputs != 3 * legs_ || archive.num_inputs != 10 + 4 * legs_) {
+  if (archive.num_outputs != policy_num_outputs(legs_) ||
+      archive.num_inputs != policy_num_inputs(legs_)) {
     throw std::invalid_argument("archive " + archive.archive_id + " is for a network of " +
                                 std::to_string(archive.num_inputs) + " inputs and " +
                                 std::to_string(archive.num_outputs) + " outputs; this robot has " +
                                 std::to_string(legs_) + " feet");
   }
-  Config cfg("evoloco-controller", "archive configuration");
-  add_srbd_options(cfg.options());
-  cfg.parse_ini_text(archive.config_text, "archive " + archive.archive_id,
-                     {"--robot.description", params_.robot_file});
-  const SrbdSetup setup = srbd_setup(cfg);
+  const SrbdSetup setup = srbd_setup_from_text(archive.config_text, {},
+                                               "archive " + archive.archive_id, params_.robot_file);
   if (setup.num_hidden != archive.num_hidden) {
     throw std::invalid_argument("archive " + archive.archive_id + ": hidden layer " +
                                 std::to_string(archive.num_hidden) +
@@ -296,7 +302,7 @@ const joint_command_t& Controller::tick(const robot_state_t& s) {
       fill_damping(s);
       break;
     case controller_status_t::MODE_STAND_UP: {
-      if (mode_time_s_ <= dt * 1.5) q_start_ = q_meas_;
+      if (mode_time_s_ <= dt * kFirstTickOfMode_ticks) q_start_ = q_meas_;
       const Blend b = smooth(mode_time_s_ / params_.stand_up_s);
       q_d_ = q_start_ + b.s * (q_stand_ - q_start_);
       qd_d_ = (b.ds / params_.stand_up_s) * (q_stand_ - q_start_);
@@ -309,7 +315,7 @@ const joint_command_t& Controller::tick(const robot_state_t& s) {
       q_d_ = q_stand_;
       qd_d_.setZero();
       fill_impedance(q_d_, qd_d_, zero_);
-      if (pending_walk_ && mode_time_s_ > 0.2) {
+      if (pending_walk_ && mode_time_s_ > kStandBeforeWalk_s) {
         const int cell = *pending_walk_;
         pending_walk_.reset();
         start_walk(s, cell);
@@ -422,7 +428,7 @@ void Controller::walk_tick(const robot_state_t& s) {
 
 void Controller::stop_tick() {
   const double dt = params_.dt_s;
-  if (mode_time_s_ <= dt * 1.5) {
+  if (mode_time_s_ <= dt * kFirstTickOfMode_ticks) {
     // Goal: level trunk over the centre of the final footholds, at the nominal height.
     Eigen::Vector3d centre = Eigen::Vector3d::Zero();
     for (int i = 0; i < legs_; ++i) {
@@ -443,7 +449,7 @@ void Controller::stop_tick() {
       longest_swing = std::max(longest_swing, reference_->swing_remaining_s(i));
     }
   }
-  const double duration = std::max(params_.stop_settle_s, longest_swing + 0.05);
+  const double duration = std::max(params_.stop_settle_s, longest_swing + kStopAfterSwing_s);
   const Blend b = smooth(mode_time_s_ / duration);
   WbikTargets t;
   t.base.pos_world =
@@ -457,7 +463,7 @@ void Controller::stop_tick() {
     Eigen::Vector3d p = stop_from_.foot_pos_world[i];
     if (!stop_from_.stance[i] && reference_) {
       // Straight down to the planned foothold, finishing with the rest of its swing time.
-      const double remaining = std::max(reference_->swing_remaining_s(i), 0.1);
+      const double remaining = std::max(reference_->swing_remaining_s(i), kStopMinLanding_s);
       const Blend f = smooth(mode_time_s_ / remaining);
       p += f.s * (reference_->touchdown_world(i) - p);
     }

@@ -1,11 +1,7 @@
 #include "core/srbd/srbd_config.h"
 
-#include <unistd.h>
-
 #include <cmath>
 #include <cstdint>
-#include <fstream>
-#include <sstream>
 
 #include "core/robot/robot_model.h"
 
@@ -140,49 +136,19 @@ SrbdSetup srbd_setup(const Config& c) {
   return s;
 }
 
-SrbdSetup srbd_setup_from_text(const std::string& text, const std::filesystem::path& base_dir) {
+SrbdSetup srbd_setup_from_text(const std::string& text, const std::filesystem::path& base_dir,
+                               const std::string& source, const std::string& robot_file) {
   namespace fs = std::filesystem;
-  std::istringstream in(text);
-  std::ostringstream kept;
-  std::string line, section;
-  std::string robot_value;
-  for (; std::getline(in, line);) {
-    if (!line.empty() && line[0] == '[') section = line;
-    const bool srbd = section == "[robot]" || section == "[gait]" || section == "[model]" ||
-                      section == "[policy]" || section == "[episode]" || section == "[fitness]" ||
-                      section == "[robust]";
-    if (!srbd) continue;
-    if (section == "[robot]" && line.rfind("description", 0) == 0) {
-      const auto eq = line.find('=');
-      robot_value = eq == std::string::npos ? "" : line.substr(eq + 1);
-      robot_value.erase(0, robot_value.find_first_not_of(" \t"));
-      robot_value.erase(robot_value.find_last_not_of(" \t\r") + 1);
-      continue;  // resolved below, not against the temporary file
-    }
-    kept << line << "\n";
-  }
-  const fs::path tmp =
-      fs::temp_directory_path() / ("evoloco-srbd-" + std::to_string(::getpid()) + "-" +
-                                   std::to_string(reinterpret_cast<uintptr_t>(&text)) + ".ini");
-  {
-    std::ofstream out(tmp);
-    out << kept.str();
-  }
   Config cfg("srbd", "SRBD setup from an archive");
   add_srbd_options(cfg.options());
-  const std::string tmp_text = tmp.string();
-  const char* argv[] = {"srbd", "--config", tmp_text.c_str()};
-  SrbdSetup setup;
-  try {
-    cfg.parse(3, argv);
-    setup = srbd_setup(cfg);
-  } catch (...) {
-    fs::remove(tmp);
-    throw;
-  }
-  fs::remove(tmp);
-  if (!robot_value.empty()) {
-    const fs::path value(robot_value);
+  std::vector<std::string> overrides;
+  if (!robot_file.empty()) overrides = {"--robot.description", robot_file};
+  // The other sections of the text (the evolver's own keys) are not ours: ignored.
+  cfg.parse_ini_text(text, source, overrides, /*allow_unknown=*/true);
+  SrbdSetup setup = srbd_setup(cfg);
+  if (robot_file.empty() && cfg.origin("robot.description") == source) {
+    // Relative to the evolver's config directory, where the text came from.
+    const fs::path value(cfg.get<std::string>("robot.description"));
     const fs::path base = base_dir.empty() ? resolve_project_path("config/evolver") : base_dir;
     setup.robot_file =
         value.is_absolute() ? value.string() : fs::weakly_canonical(base / value).string();

@@ -54,6 +54,30 @@ TEST(SrbdConfig, ShippedConfigsResolveTheRobotFromTheirText) {
   }
 }
 
+TEST(SrbdConfig, TheControllersRobotWinsOverTheText) {
+  // The controller's path (Controller::set_archive): its own robot file overrides the text's.
+  const std::string robot = testing::source_path("config/robots/anymal.ini").string();
+  const SrbdSetup s = srbd_setup_from_text(
+      "seed = 1\n[robot]\ndescription = ../nowhere/robot.ini\n[gait]\nswing_steps = 20\n"
+      "[evolver]\nunknown_key = 3\n",
+      {}, "archive abc", robot);
+  EXPECT_EQ(s.robot_file, robot);
+  EXPECT_EQ(s.gait.swing_steps, 20);
+  // Without the override the text's relative description is resolved against base_dir.
+  const SrbdSetup t = srbd_setup_from_text("[robot]\ndescription = robots/x.ini\n", "/tmp/cfg");
+  EXPECT_EQ(t.robot_file, "/tmp/cfg/robots/x.ini");
+}
+
+TEST(SrbdConfig, ErrorsNameTheArchive) {
+  try {
+    srbd_setup_from_text("[model]\nmu = -2\n", {}, "archive abc", "robot.ini");
+    FAIL() << "no error";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("archive abc"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("model.mu"), std::string::npos) << e.what();
+  }
+}
+
 TEST(SrbdConfig, BadValuesAreNamed) {
   try {
     srbd_setup_from_text("[model]\nmu = -2\n");
