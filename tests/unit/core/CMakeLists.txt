@@ -6,3 +6,8 @@ evoloco_add_test(message_codec_test SOURCES message_codec_test.cpp LIBS core log
                  LABEL unit)
 evoloco_add_test(message_auth_test SOURCES message_auth_test.cpp LIBS core logger_test_samples
                  LABEL unit)
+# Shared contracts and utilities (docs/architecture.md, "Where the shared pieces live").
+evoloco_add_test(policy_io_test SOURCES policy_io_test.cpp LIBS core LABEL unit)
+evoloco_add_test(joint_impedance_test SOURCES joint_impedance_test.cpp LIBS core LABEL unit)
+evoloco_add_test(monotonic_clock_test SOURCES monotonic_clock_test.cpp LIBS core LABEL unit)
+evoloco_add_test(child_process_test SOURCES child_process_test.cpp LIBS core LABEL unit)
