@@ -11,3 +11,8 @@ evoloco_add_test(policy_io_test SOURCES policy_io_test.cpp LIBS core LABEL unit)
 evoloco_add_test(joint_impedance_test SOURCES joint_impedance_test.cpp LIBS core LABEL unit)
 evoloco_add_test(monotonic_clock_test SOURCES monotonic_clock_test.cpp LIBS core LABEL unit)
 evoloco_add_test(child_process_test SOURCES child_process_test.cpp LIBS core LABEL unit)
+# No external symbol defined twice in the libraries (an ODR violation no binary may trip yet).
+add_test(NAME duplicate_symbols_test
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/check-duplicate-symbols
+                 ${CMAKE_ARCHIVE_OUTPUT_DIRECTORY})
+set_tests_properties(duplicate_symbols_test PROPERTIES LABELS unit TIMEOUT 120)
