@@ -63,42 +63,65 @@ const char* to_string(Stepper stepper) {
   return stepper == Stepper::kStep ? "step" : "quick";
 }
 
+// The URDF's links below the trunk in tree order (parents first), with their frames at q = 0:
+// what the construction phases share.
+struct OdeWorld::UrdfTree {
+  std::string source;                           // URDF path (or "<string>"), for errors
+  std::vector<urdf::LinkConstSharedPtr> links;  // per links_ entry
+  std::vector<Eigen::Isometry3d> zero_pose;     // link frame in the trunk frame, q = 0
+  [[noreturn]] void fail(const std::string& what) const {
+    throw SimulatorError("URDF '" + source + "': " + what);
+  }
+};
+
 OdeWorld::OdeWorld(const RobotModel& robot, const WorldParams& params) : params_(params) {
   ensure_ode_for_this_thread();
-  const std::string source =
-      robot.urdf_path().empty() ? std::string("<string>") : robot.urdf_path().string();
-  const auto fail = [&](const std::string& what) {
-    throw SimulatorError("URDF '" + source + "': " + what);
-  };
+  UrdfTree tree;
+  tree.source = robot.urdf_path().empty() ? std::string("<string>") : robot.urdf_path().string();
   const urdf::ModelInterfaceSharedPtr urdf = urdf::parseURDF(robot.urdf_xml());
-  if (!urdf) fail("cannot be parsed");
+  if (!urdf) tree.fail("cannot be parsed");
   const urdf::LinkConstSharedPtr trunk = urdf->getLink(robot.trunk_link());
-  if (!trunk) fail("has no trunk link '" + robot.trunk_link() + "'");
+  if (!trunk) tree.fail("has no trunk link '" + robot.trunk_link() + "'");
+  create_world();
+  build_link_tree(robot, trunk, tree);
+  create_bodies(tree);
+  create_collision_shapes(tree);
+  create_feet(robot, tree);
+  create_hinges(robot, tree);
+  contact_scratch_.resize(params_.max_contacts_per_pair);
+  link_pose_scratch_.resize(links_.size());
+  tau_ = Eigen::VectorXd::Zero(num_joints());
+  reset(Eigen::Isometry3d::Identity(), Eigen::VectorXd::Zero(num_joints()));
+}
 
+void OdeWorld::create_world() {
   world_.reset(dWorldCreate());
   threading_.reset(dThreadingAllocateSelfThreadedImplementation());
   dWorldSetStepThreadingImplementation(
       world_.get(), dThreadingImplementationGetFunctions(threading_.get()), threading_.get());
   space_.reset(dHashSpaceCreate(nullptr));
   contacts_.reset(dJointGroupCreate(0));
-  dWorldSetGravity(world_.get(), params.gravity_world.x(), params.gravity_world.y(),
-                   params.gravity_world.z());
-  dWorldSetCFM(world_.get(), params.world_cfm);
-  dWorldSetERP(world_.get(), params.world_erp);
-  dWorldSetContactSurfaceLayer(world_.get(), params.surface_layer_m);
-  dWorldSetContactMaxCorrectingVel(world_.get(), params.max_correcting_vel);
-  dWorldSetQuickStepNumIterations(world_.get(), params.quick_iterations);
+  dWorldSetGravity(world_.get(), params_.gravity_world.x(), params_.gravity_world.y(),
+                   params_.gravity_world.z());
+  dWorldSetCFM(world_.get(), params_.world_cfm);
+  dWorldSetERP(world_.get(), params_.world_erp);
+  dWorldSetContactSurfaceLayer(world_.get(), params_.surface_layer_m);
+  dWorldSetContactMaxCorrectingVel(world_.get(), params_.max_correcting_vel);
+  dWorldSetQuickStepNumIterations(world_.get(), params_.quick_iterations);
   ground_ = dCreatePlane(space_.get(), 0, 0, 1, 0);
   set_tag(ground_, 0);
+}
 
+void OdeWorld::build_link_tree(const RobotModel& robot, const urdf::LinkConstSharedPtr& trunk,
+                               UrdfTree& tree) {
   // Links below the trunk, parents first; each moving joint starts a new body, fixed joints
   // merge the child into the parent's body.
   struct Pending {
     urdf::LinkConstSharedPtr link;
     int parent = -1;
   };
-  std::vector<urdf::LinkConstSharedPtr> link_ptrs;
-  std::vector<Eigen::Isometry3d> zero_pose;  // link frame in the trunk frame, q = 0
+  std::vector<urdf::LinkConstSharedPtr>& link_ptrs = tree.links;
+  std::vector<Eigen::Isometry3d>& zero_pose = tree.zero_pose;
   std::vector<Pending> queue{{trunk, -1}};
   joints_.resize(robot.num_joints());
   std::vector<bool> joint_seen(robot.num_joints(), false);
@@ -123,7 +146,7 @@ OdeWorld::OdeWorld(const RobotModel& robot, const WorldParams& params) : params_
         try {
           index = robot.joint_index(j.name);
         } catch (const RobotModelError&) {
-          fail("joint '" + j.name + "' moves but is not on a leg from the trunk to a foot");
+          tree.fail("joint '" + j.name + "' moves but is not on a leg from the trunk to a foot");
         }
         node.joint = index;
         node.axis = Eigen::Vector3d(j.axis.x, j.axis.y, j.axis.z).normalized();
@@ -132,8 +155,8 @@ OdeWorld::OdeWorld(const RobotModel& robot, const WorldParams& params) : params_
         joints_[index].child_body = node.body;
         joint_seen[index] = true;
       } else {
-        fail("joint '" + j.name +
-             "' has a type the simulator does not support (only revolute, continuous, fixed)");
+        tree.fail("joint '" + j.name +
+                  "' has a type the simulator does not support (only revolute, continuous, fixed)");
       }
     }
     links_.push_back(node);
@@ -143,9 +166,11 @@ OdeWorld::OdeWorld(const RobotModel& robot, const WorldParams& params) : params_
     for (const auto& child : link->child_links) queue.push_back({child, self});
   }
   for (int i = 0; i < robot.num_joints(); ++i) {
-    if (!joint_seen[i]) fail("joint '" + robot.joints()[i].name + "' is not below the trunk");
+    if (!joint_seen[i]) tree.fail("joint '" + robot.joints()[i].name + "' is not below the trunk");
   }
+}
 
+void OdeWorld::create_bodies(const UrdfTree& tree) {
   // Mass of each body: its links' inertias in the body's link frame, about the common COM.
   struct MassSum {
     double m = 0;
@@ -154,11 +179,11 @@ OdeWorld::OdeWorld(const RobotModel& robot, const WorldParams& params) : params_
   };
   std::vector<MassSum> sums(bodies_.size());
   for (size_t l = 0; l < links_.size(); ++l) {
-    const auto& inertial = link_ptrs[l]->inertial;
+    const auto& inertial = tree.links[l]->inertial;
     if (!inertial || inertial->mass <= 0) continue;
     const Body& b = bodies_[links_[l].body];
     const Eigen::Isometry3d body_to_inertial =
-        b.zero_pose.inverse() * zero_pose[l] * to_isometry(inertial->origin);
+        b.zero_pose.inverse() * tree.zero_pose[l] * to_isometry(inertial->origin);
     Eigen::Matrix3d i_urdf;
     i_urdf << inertial->ixx, inertial->ixy, inertial->ixz, inertial->ixy, inertial->iyy,
         inertial->iyz, inertial->ixz, inertial->iyz, inertial->izz;
@@ -185,7 +210,7 @@ OdeWorld::OdeWorld(const RobotModel& robot, const WorldParams& params) : params_
   for (size_t bi = 0; bi < bodies_.size(); ++bi) {
     Body& b = bodies_[bi];
     const MassSum& s = sums[bi];
-    if (s.m <= 0) fail("link '" + b.link + "' (with the links fixed to it) has no mass");
+    if (s.m <= 0) tree.fail("link '" + b.link + "' (with the links fixed to it) has no mass");
     b.com_link = s.first_moment / s.m;
     Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();
     for (const auto& [m, c, i] : s.parts) {
@@ -195,16 +220,18 @@ OdeWorld::OdeWorld(const RobotModel& robot, const WorldParams& params) : params_
     dMass mass;
     dMassSetParameters(&mass, s.m, 0, 0, 0, inertia(0, 0), inertia(1, 1), inertia(2, 2),
                        inertia(0, 1), inertia(0, 2), inertia(1, 2));
-    if (!dMassCheck(&mass)) fail("link '" + b.link + "' has an inertia ODE cannot use");
+    if (!dMassCheck(&mass)) tree.fail("link '" + b.link + "' has an inertia ODE cannot use");
     b.id = dBodyCreate(world_.get());
     dBodySetMass(b.id, &mass);
     set_body_pose(b.id, b.zero_pose * b.com_link, b.zero_pose.linear());
     total_mass_ += s.m;
   }
+}
 
+void OdeWorld::create_collision_shapes(const UrdfTree& tree) {
   // Collision shapes, attached to the body of their link.
   for (size_t l = 0; l < links_.size(); ++l) {
-    const urdf::Link& link = *link_ptrs[l];
+    const urdf::Link& link = *tree.links[l];
     std::vector<urdf::CollisionSharedPtr> collisions = link.collision_array;
     if (collisions.empty() && link.collision) collisions.push_back(link.collision);
     const Body& b = bodies_[links_[l].body];
@@ -226,23 +253,25 @@ OdeWorld::OdeWorld(const RobotModel& robot, const WorldParams& params) : params_
       }
       dGeomSetBody(g, b.id);
       const Eigen::Isometry3d link_to_geom = to_isometry(c->origin);
-      set_geom_offset(g, Eigen::Translation3d(-b.com_link) * b.zero_pose.inverse() * zero_pose[l] *
-                             link_to_geom);
+      set_geom_offset(g, Eigen::Translation3d(-b.com_link) * b.zero_pose.inverse() *
+                             tree.zero_pose[l] * link_to_geom);
       set_tag(g, l == 0 ? kTagTrunk : kTagOther);
     }
   }
+}
 
+void OdeWorld::create_feet(const RobotModel& robot, const UrdfTree& tree) {
   // Feet: the sphere of each foot link is its contact geometry.
   for (const LegInfo& leg : robot.legs()) {
     int l = -1;
-    for (size_t k = 0; k < link_ptrs.size(); ++k) {
-      if (link_ptrs[k]->name == leg.foot_link) l = static_cast<int>(k);
+    for (size_t k = 0; k < tree.links.size(); ++k) {
+      if (tree.links[k]->name == leg.foot_link) l = static_cast<int>(k);
     }
-    if (l < 0) fail("foot link '" + leg.foot_link + "' is not below the trunk");
+    if (l < 0) tree.fail("foot link '" + leg.foot_link + "' is not below the trunk");
     Foot foot;
     foot.body = links_[l].body;
     const Body& b = bodies_[foot.body];
-    foot.centre_body = b.zero_pose.inverse() * zero_pose[l].translation() - b.com_link;
+    foot.centre_body = b.zero_pose.inverse() * tree.zero_pose[l].translation() - b.com_link;
     const intptr_t tag = static_cast<intptr_t>(feet_.size()) + 1;
     bool has_sphere = false;
     for (dGeomID g = dBodyGetFirstGeom(b.id); g; g = dBodyGetNextGeom(g)) {
@@ -256,36 +285,33 @@ OdeWorld::OdeWorld(const RobotModel& robot, const WorldParams& params) : params_
       }
     }
     if (!has_sphere) {
-      fail("foot link '" + leg.foot_link + "' has no sphere collision centred on its origin");
+      tree.fail("foot link '" + leg.foot_link + "' has no sphere collision centred on its origin");
     }
     feet_.push_back(foot);
   }
+}
 
+void OdeWorld::create_hinges(const RobotModel& robot, const UrdfTree& tree) {
   // Hinges, created in the zero pose so that ODE's angle equals the URDF joint angle.
   for (size_t l = 0; l < links_.size(); ++l) {
     const LinkNode& node = links_[l];
     if (node.joint < 0) continue;
     const JointInfo& info = robot.joints()[node.joint];
-    const Eigen::Vector3d anchor = zero_pose[l].translation();
-    const Eigen::Vector3d axis = zero_pose[l].linear() * node.axis;
+    const Eigen::Vector3d anchor = tree.zero_pose[l].translation();
+    const Eigen::Vector3d axis = tree.zero_pose[l].linear() * node.axis;
     Joint& joint = joints_[node.joint];
     joint.id = dJointCreateHinge(world_.get(), nullptr);
     // Body 1 = child: the angle and torque are the child's rotation relative to the parent.
     dJointAttach(joint.id, bodies_[node.body].id, bodies_[links_[node.parent_link].body].id);
     dJointSetHingeAnchor(joint.id, anchor.x(), anchor.y(), anchor.z());
     dJointSetHingeAxis(joint.id, axis.x(), axis.y(), axis.z());
-    if (params.joint_limits && link_ptrs[l]->parent_joint->type == urdf::Joint::REVOLUTE &&
+    if (params_.joint_limits && tree.links[l]->parent_joint->type == urdf::Joint::REVOLUTE &&
         info.lower < info.upper) {
       dJointSetHingeParam(joint.id, dParamLoStop, info.lower);
       dJointSetHingeParam(joint.id, dParamHiStop, info.upper);
     }
     joint.effort_limit = info.effort_limit;
   }
-
-  contact_scratch_.resize(params.max_contacts_per_pair);
-  link_pose_scratch_.resize(links_.size());
-  tau_ = Eigen::VectorXd::Zero(num_joints());
-  reset(Eigen::Isometry3d::Identity(), Eigen::VectorXd::Zero(num_joints()));
 }
 
 OdeWorld::~OdeWorld() = default;

@@ -28,6 +28,10 @@
 
 static_assert(sizeof(dReal) == 8, "evoloco needs ODE built in double precision");
 
+namespace urdf {
+class Link;
+}  // namespace urdf
+
 namespace evoloco {
 
 class SimulatorError : public std::runtime_error {
@@ -148,6 +152,17 @@ class OdeWorld {
     Eigen::Isometry3d parent_to_joint;  // URDF joint origin
     Eigen::Vector3d axis;               // joint axis in the joint frame
   };
+
+  // Construction, in this order (ode_world.cpp).
+  struct UrdfTree;
+  void create_world();  // world, space, contact group, ground, world parameters
+  // Links below the trunk, parents first: a body per moving joint, fixed links merged.
+  void build_link_tree(const RobotModel& robot, const std::shared_ptr<const urdf::Link>& trunk,
+                       UrdfTree& tree);
+  void create_bodies(const UrdfTree& tree);            // mass and inertia of each body
+  void create_collision_shapes(const UrdfTree& tree);  // geoms on the body of their link
+  void create_feet(const RobotModel& robot, const UrdfTree& tree);    // foot contact spheres
+  void create_hinges(const RobotModel& robot, const UrdfTree& tree);  // joints at q = 0
 
   static void near_callback(void* data, dGeomID o1, dGeomID o2);
   void collide(dGeomID o1, dGeomID o2);

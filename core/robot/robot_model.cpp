@@ -149,14 +149,66 @@ RobotModel RobotModel::from_urdf_file(const fs::path& urdf, const std::string& t
   return model;
 }
 
+namespace {
+
+// Errors of one URDF, named after its source.
+struct UrdfFail {
+  const std::string& source;
+  [[noreturn]] void operator()(const std::string& what) const {
+    throw RobotModelError("URDF '" + source + "': " + what);
+  }
+};
+
+// The links from a foot up to (not including) the trunk, foot first.
+std::vector<urdf::LinkConstSharedPtr> path_to_trunk(const urdf::LinkConstSharedPtr& foot_link,
+                                                    const std::string& trunk,
+                                                    const UrdfFail& fail) {
+  std::vector<urdf::LinkConstSharedPtr> path;
+  for (auto link = foot_link; link->name != trunk; link = link->getParent()) {
+    if (!link->getParent()) {
+      fail("foot link '" + foot_link->name + "' is not below trunk '" + trunk + "'");
+    }
+    path.push_back(link);
+  }
+  return path;
+}
+
+// A moving joint's axis, limits and effort/velocity limits, checked.
+JointInfo moving_joint_info(const urdf::Joint& j, const Eigen::Vector3d& unit_axis, int leg_index,
+                            const UrdfFail& fail) {
+  JointInfo info;
+  info.name = j.name;
+  info.leg = leg_index;
+  info.axis = unit_axis;
+  if (j.type == urdf::Joint::REVOLUTE) {
+    if (!j.limits) fail("revolute joint '" + j.name + "' has no <limit>");
+    info.lower = j.limits->lower;
+    info.upper = j.limits->upper;
+    if (!(info.lower < info.upper)) {
+      fail("joint '" + j.name + "' has lower limit " + std::to_string(info.lower) +
+           " not below upper " + std::to_string(info.upper));
+    }
+  } else {
+    info.lower = -1e9;
+    info.upper = 1e9;
+  }
+  info.velocity_limit = j.limits ? j.limits->velocity : 0;
+  info.effort_limit = j.limits ? j.limits->effort : 0;
+  if (!(info.effort_limit > 0)) fail("joint '" + j.name + "' has no positive effort limit");
+  if (!(info.velocity_limit > 0)) fail("joint '" + j.name + "' has no positive velocity limit");
+  return info;
+}
+
+}  // namespace
+
 RobotModel RobotModel::from_urdf_string(const std::string& xml, const std::string& trunk,
                                         const std::vector<std::string>& feet,
                                         const std::vector<double>& nominal_q,
                                         const std::string& source) {
   const urdf::ModelInterfaceSharedPtr urdf = parse_urdf(xml, source);
-  const auto fail = [&](const std::string& what) {
-    throw RobotModelError("URDF '" + source + "': " + what);
-  };
+  const UrdfFail fail{source};
+
+  // The trunk.
 
   RobotModel m;
   m.name_ = urdf->getName();
@@ -170,15 +222,11 @@ RobotModel RobotModel::from_urdf_string(const std::string& xml, const std::strin
   m.trunk_inertia_ = trunk_in.inertia;
   if (feet.empty()) fail("no feet given");
 
+  // One KDL chain per leg, from the trunk down to its foot; joints in robot order.
   for (const std::string& foot : feet) {
     const urdf::LinkConstSharedPtr foot_link = urdf->getLink(foot);
     if (!foot_link) fail("has no foot link '" + foot + "'");
-    // Walk up from the foot to the trunk, then build the chain downwards.
-    std::vector<urdf::LinkConstSharedPtr> path;
-    for (auto link = foot_link; link->name != trunk; link = link->getParent()) {
-      if (!link->getParent()) fail("foot link '" + foot + "' is not below trunk '" + trunk + "'");
-      path.push_back(link);
-    }
+    const std::vector<urdf::LinkConstSharedPtr> path = path_to_trunk(foot_link, trunk, fail);
     LegInfo leg;
     leg.foot_link = foot;
     leg.foot_radius = sphere_radius(*foot_link);
@@ -196,28 +244,7 @@ RobotModel RobotModel::from_urdf_string(const std::string& xml, const std::strin
         kdl_joint =
             KDL::Joint(j.name, parent_to_joint.p,
                        parent_to_joint.M * KDL::Vector(a.x(), a.y(), a.z()), KDL::Joint::RotAxis);
-        JointInfo info;
-        info.name = j.name;
-        info.leg = leg_index;
-        info.axis = a;
-        if (j.type == urdf::Joint::REVOLUTE) {
-          if (!j.limits) fail("revolute joint '" + j.name + "' has no <limit>");
-          info.lower = j.limits->lower;
-          info.upper = j.limits->upper;
-          if (!(info.lower < info.upper)) {
-            fail("joint '" + j.name + "' has lower limit " + std::to_string(info.lower) +
-                 " not below upper " + std::to_string(info.upper));
-          }
-        } else {
-          info.lower = -1e9;
-          info.upper = 1e9;
-        }
-        info.velocity_limit = j.limits ? j.limits->velocity : 0;
-        info.effort_limit = j.limits ? j.limits->effort : 0;
-        if (!(info.effort_limit > 0)) fail("joint '" + j.name + "' has no positive effort limit");
-        if (!(info.velocity_limit > 0)) {
-          fail("joint '" + j.name + "' has no positive velocity limit");
-        }
+        const JointInfo info = moving_joint_info(j, a, leg_index, fail);
         if (m.joint_index_.count(j.name)) fail("joint '" + j.name + "' is in two legs");
         m.joint_index_[j.name] = static_cast<int>(m.joints_.size());
         leg.joints.push_back(static_cast<int>(m.joints_.size()));
@@ -232,6 +259,7 @@ RobotModel RobotModel::from_urdf_string(const std::string& xml, const std::strin
     m.legs_.push_back(std::move(leg));
   }
 
+  // The nominal stance, within the limits.
   if (static_cast<int>(nominal_q.size()) != m.num_joints()) {
     fail("nominal stance has " + std::to_string(nominal_q.size()) + " values for " +
          std::to_string(m.num_joints()) + " joints");

@@ -146,35 +146,31 @@ double PhaseResult::number(const std::string& key) const {
   }
 }
 
-PhaseResult run_phase(const BenchOptions& o, const std::string& name, int load_workers) {
-  using namespace std::chrono_literals;
-  PhaseResult r;
-  r.name = name;
-  r.load_workers = load_workers;
-  r.relay = o.relay;
-  r.loadavg_start = read_loadavg();
+namespace {
+
+// The files of one phase, named after it (spaces -> '-').
+struct PhaseFiles {
+  std::filesystem::path sim_log, ctrl_log, relay_log, report;
+  std::string logs;  // " (logs: ...)", for errors
+};
+
+PhaseFiles phase_files(const BenchOptions& o, const std::string& name) {
   std::filesystem::create_directories(o.work_dir);
   std::string tag = name;
   for (char& c : tag)
     if (c == ' ') c = '-';
-  const auto sim_log = o.work_dir / (tag + "-simulator.log");
-  const auto ctrl_log = o.work_dir / (tag + "-controller.log");
-  const auto report = o.work_dir / (tag + "-controller-timing.txt");
-  std::filesystem::remove(report);
-  const std::string logs = " (logs: " + sim_log.string() + ", " + ctrl_log.string() + ")";
+  PhaseFiles f;
+  f.sim_log = o.work_dir / (tag + "-simulator.log");
+  f.ctrl_log = o.work_dir / (tag + "-controller.log");
+  f.relay_log = o.work_dir / (tag + "-relay.log");
+  f.report = o.work_dir / (tag + "-controller-timing.txt");
+  std::filesystem::remove(f.report);
+  f.logs = " (logs: " + f.sim_log.string() + ", " + f.ctrl_log.string() + ")";
+  return f;
+}
 
-  LcmBus bus({probe_url(o.url), o.channel_suffix});
-  StackProbe probe(bus, static_cast<size_t>(o.duration_s * 1000 * 1.2 + 1000));
-  // Through the relay, the robot's own side too: a blackout also hides the states that carry
-  // FLAG_WATCHDOG from the control side, so the robot's damping is timed where it happens.
-  std::unique_ptr<LcmBus> robot_bus;
-  std::unique_ptr<StackProbe> robot_probe;
-  if (o.relay) {
-    robot_bus = std::make_unique<LcmBus>(BusOptions{probe_url(o.robot_url), o.channel_suffix});
-    robot_probe = std::make_unique<StackProbe>(*robot_bus, 1000);
-  }
-  const auto load = std::make_unique<CpuLoad>(load_workers);
-
+// Command lines of the phase's processes. With the relay the simulator sits on the robot URL.
+std::vector<std::string> simulator_command(const BenchOptions& o) {
   const std::string prio = std::to_string(o.fifo_priority);
   std::vector<std::string> sim_args{(o.bin_dir / "evoloco-simulator").string(),
                                     "--config",
@@ -189,6 +185,17 @@ PhaseResult run_phase(const BenchOptions& o, const std::string& name, int load_w
                                     "0",
                                     "--realtime.fifo_priority",
                                     prio};
+  if (o.relay) {
+    for (size_t i = 0; i < sim_args.size(); ++i)
+      if (sim_args[i] == "--lcm.url") sim_args[i + 1] = o.robot_url;
+  }
+  sim_args.insert(sim_args.end(), o.simulator_args.begin(), o.simulator_args.end());
+  return sim_args;
+}
+
+std::vector<std::string> controller_command(const BenchOptions& o,
+                                            const std::filesystem::path& report) {
+  const std::string prio = std::to_string(o.fifo_priority);
   std::vector<std::string> ctrl_args{(o.bin_dir / "evoloco-controller").string(),
                                      "--config",
                                      (o.source_dir / "config/controller.ini").string(),
@@ -216,58 +223,61 @@ PhaseResult run_phase(const BenchOptions& o, const std::string& name, int load_w
     ctrl_args.push_back("--archive");
     ctrl_args.push_back(o.archive);
   }
-  std::unique_ptr<ChildProcess> relay;
-  const auto relay_log = o.work_dir / (tag + "-relay.log");
-  if (o.relay) {
-    std::vector<std::string> relay_args{(o.bin_dir / "evoloco-lcm-relay").string(),
-                                        "--robot-url",
-                                        o.robot_url,
-                                        "--control-url",
-                                        o.url,
-                                        "--lcm.channel_suffix",
-                                        o.channel_suffix,
-                                        "--fifo-priority",
-                                        prio};
-    relay_args.insert(relay_args.end(), o.relay_args.begin(), o.relay_args.end());
-    relay = std::make_unique<ChildProcess>(relay_args, logged_child(relay_log));
-    for (size_t i = 0; i < sim_args.size(); ++i)
-      if (sim_args[i] == "--lcm.url") sim_args[i + 1] = o.robot_url;
+  if (!o.archive.empty()) {
+    ctrl_args.push_back("--archive");
+    ctrl_args.push_back(o.archive);
   }
-  sim_args.insert(sim_args.end(), o.simulator_args.begin(), o.simulator_args.end());
-  ChildProcess sim(sim_args, logged_child(sim_log));
-  if (o.simulator_cpu >= 0) {
-    cpu_set_t set;
-    CPU_ZERO(&set);
-    CPU_SET(o.simulator_cpu, &set);
-    sched_setaffinity(sim.pid(), sizeof set, &set);  // checked below through scheduling_of
-  }
-  ChildProcess ctrl(ctrl_args, logged_child(ctrl_log));
+  return ctrl_args;
+}
 
-  const auto stop_relay = [&] {
-    if (!relay) return;
-    r.relay_exit = relay->stop();
-    std::string text = read_text_file(relay_log);
-    const size_t at = text.rfind("evoloco-lcm-relay: exit");
-    r.relay_summary = at == std::string::npos ? text : text.substr(at);
-  };
-  const auto fail = [&](const std::string& why) {
-    r.error = why + logs;
-    r.controller_exit = ctrl.stop();
-    r.simulator_exit = sim.stop();
-    stop_relay();
-    r.loadavg_end = read_loadavg();
-    return r;
-  };
-  // Start-up: a state, then the warm-up (stand-up included).
+std::vector<std::string> relay_command(const BenchOptions& o) {
+  const std::string prio = std::to_string(o.fifo_priority);
+  std::vector<std::string> relay_args{(o.bin_dir / "evoloco-lcm-relay").string(),
+                                      "--robot-url",
+                                      o.robot_url,
+                                      "--control-url",
+                                      o.url,
+                                      "--lcm.channel_suffix",
+                                      o.channel_suffix,
+                                      "--fifo-priority",
+                                      prio};
+  relay_args.insert(relay_args.end(), o.relay_args.begin(), o.relay_args.end());
+  relay_args.insert(relay_args.end(), o.relay_args.begin(), o.relay_args.end());
+  return relay_args;
+}
+
+// The running stack of a phase and what the measurement loop tracks.
+struct PhaseStack {
+  const BenchOptions& o;
+  LcmBus& bus;
+  StackProbe& probe;
+  StackProbe* robot_probe;  // through the relay only
+  ChildProcess& sim;
+  ChildProcess& ctrl;
+  ChildProcess* relay;
+  bool exited() { return ctrl.poll() || sim.poll() || (relay && relay->poll()); }
+};
+
+// Start-up: waits for the first state. Returns an error ("" when the state came).
+std::string wait_for_first_state(PhaseStack& st) {
   const int64_t t_start = monotonic_ns();
-  while (!probe.have_state()) {
-    probe.spin(5);
-    if (monotonic_ns() - t_start > 20'000'000'000) return fail("no ROBOT_STATE within 20 s");
-    if (ctrl.poll() || sim.poll()) return fail("a process exited during start-up");
+  while (!st.probe.have_state()) {
+    st.probe.spin(5);
+    if (monotonic_ns() - t_start > 20'000'000'000) return "no ROBOT_STATE within 20 s";
+    if (st.ctrl.poll() || st.sim.poll()) return "a process exited during start-up";
   }
-  r.simulator_scheduling = scheduling_of(sim.pid());
-  const int64_t measure_from = probe.first_state_ns() + static_cast<int64_t>(o.warmup_s * 1e9);
-  const int64_t measure_to = measure_from + static_cast<int64_t>(o.duration_s * 1e9);
+  return "";
+}
+
+// The measurement: warm-up until measure_from, then records until measure_to while it walks
+// the headings, times a blackout and stands up again after faults. Fills r's walked_m,
+// stood_again and blackout figures; returns an error ("" on success).
+std::string measure(PhaseStack& st, int64_t measure_from, int64_t measure_to, PhaseResult& r) {
+  const BenchOptions& o = st.o;
+  LcmBus& bus = st.bus;
+  StackProbe& probe = st.probe;
+  StackProbe* robot_probe = st.robot_probe;
+  ChildProcess* relay = st.relay;
   bool walking = false;
   size_t heading = 0;
   int64_t next_heading_ns = 0;
@@ -279,8 +289,7 @@ PhaseResult run_phase(const BenchOptions& o, const std::string& name, int load_w
     probe.spin(2);
     if (robot_probe) robot_probe->spin(0);
     const int64_t now = monotonic_ns();
-    if (ctrl.poll() || sim.poll() || (relay && relay->poll()))
-      return fail("a process exited during the run");
+    if (st.exited()) return "a process exited during the run";
     if (relay && o.blackout_at_s >= 0 && blackout_ns < 0 &&
         now >= measure_from + static_cast<int64_t>(o.blackout_at_s * 1e9)) {
       blackout_ns = monotonic_ns();
@@ -292,7 +301,7 @@ PhaseResult run_phase(const BenchOptions& o, const std::string& name, int load_w
         probe.mode() == controller_status_t::MODE_STAND)
       r.stood_again = true;
     if (!probe.recording() && now >= measure_from) {
-      if (probe.mode() < 0) return fail("no CONTROLLER_STATUS by the end of the warm-up");
+      if (probe.mode() < 0) return "no CONTROLLER_STATUS by the end of the warm-up";
       probe.set_recording(true);
       last_x = probe.state().base_pos_world[0];
       last_y = probe.state().base_pos_world[1];
@@ -330,20 +339,82 @@ PhaseResult run_phase(const BenchOptions& o, const std::string& name, int load_w
     if (probe.stale_seen_ns() >= 0)
       r.blackout_stale_ms = (probe.stale_seen_ns() - blackout_ns) * 1e-6;
   }
-  r.controller_exit = ctrl.stop();
-  r.simulator_exit = sim.stop();
-  stop_relay();
-  r.loadavg_end = read_loadavg();
+  return "";
+}
+
+}  // namespace
+
+PhaseResult run_phase(const BenchOptions& o, const std::string& name, int load_workers) {
+  // Set-up: result, files, probes (through the relay, the robot's own side too: a blackout
+  // also hides the states that carry FLAG_WATCHDOG from the control side, so the robot's
+  // damping is timed where it happens), CPU load.
+  PhaseResult r;
+  r.name = name;
+  r.load_workers = load_workers;
+  r.relay = o.relay;
+  r.loadavg_start = read_loadavg();
+  const PhaseFiles files = phase_files(o, name);
+  LcmBus bus({probe_url(o.url), o.channel_suffix});
+  StackProbe probe(bus, static_cast<size_t>(o.duration_s * 1000 * 1.2 + 1000));
+  std::unique_ptr<LcmBus> robot_bus;
+  std::unique_ptr<StackProbe> robot_probe;
+  if (o.relay) {
+    robot_bus = std::make_unique<LcmBus>(BusOptions{probe_url(o.robot_url), o.channel_suffix});
+    robot_probe = std::make_unique<StackProbe>(*robot_bus, 1000);
+  }
+  const auto load = std::make_unique<CpuLoad>(load_workers);
+
+  // The stack: relay, simulator (pinned when asked), controller.
+  std::unique_ptr<ChildProcess> relay;
+  if (o.relay)
+    relay = std::make_unique<ChildProcess>(relay_command(o), logged_child(files.relay_log));
+  ChildProcess sim(simulator_command(o), logged_child(files.sim_log));
+  if (o.simulator_cpu >= 0) {
+    cpu_set_t set;
+    CPU_ZERO(&set);
+    CPU_SET(o.simulator_cpu, &set);
+    sched_setaffinity(sim.pid(), sizeof set, &set);  // checked below through scheduling_of
+  }
+  ChildProcess ctrl(controller_command(o, files.report), logged_child(files.ctrl_log));
+  PhaseStack stack{o, bus, probe, robot_probe.get(), sim, ctrl, relay.get()};
+
+  // Tear-down: stop the processes (relay last) and take its summary.
+  const auto stop_all = [&] {
+    r.controller_exit = ctrl.stop();
+    r.simulator_exit = sim.stop();
+    if (relay) {
+      r.relay_exit = relay->stop();
+      std::string text = read_text_file(files.relay_log);
+      const size_t at = text.rfind("evoloco-lcm-relay: exit");
+      r.relay_summary = at == std::string::npos ? text : text.substr(at);
+    }
+    r.loadavg_end = read_loadavg();
+  };
+  const auto fail = [&](const std::string& why) {
+    r.error = why + files.logs;
+    stop_all();
+    return r;
+  };
+
+  // Start-up (a state), then the warm-up (stand-up included) and the measurement.
+  if (const std::string e = wait_for_first_state(stack); !e.empty()) return fail(e);
+  r.simulator_scheduling = scheduling_of(sim.pid());
+  const int64_t measure_from = probe.first_state_ns() + static_cast<int64_t>(o.warmup_s * 1e9);
+  const int64_t measure_to = measure_from + static_cast<int64_t>(o.duration_s * 1e9);
+  if (const std::string e = measure(stack, measure_from, measure_to, r); !e.empty()) return fail(e);
+  stop_all();
+
+  // Figures.
   r.probe = probe.figures();
   if (r.probe.statuses > 0) r.status_overruns = probe.status().overruns;
   r.latency_us = summarize(r.probe.latency_us);
   r.command_period_us = summarize(r.probe.command_period_us);
-  r.controller = read_report(report);
+  r.controller = read_report(files.report);
   if (r.controller.empty())
-    r.error = "evoloco-controller wrote no timing report " + report.string();
+    r.error = "evoloco-controller wrote no timing report " + files.report.string();
   if (r.controller_exit != 0 || r.simulator_exit != 0) {
     r.error = "exit status controller " + std::to_string(r.controller_exit) + ", simulator " +
-              std::to_string(r.simulator_exit) + logs;
+              std::to_string(r.simulator_exit) + files.logs;
   }
   return r;
 }
