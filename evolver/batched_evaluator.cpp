@@ -1,13 +1,12 @@
 #include "evolver/batched_evaluator.h"
 
-#include "core/srbd/policy_io.h"
-
 #include <atomic>
 #include <cmath>
 #include <cstring>
 #include <stdexcept>
 #include <string>
 
+#include "core/srbd/policy_io.h"
 #include "evolver/simd_lanes.h"
 #include "evolver/worker_pool.h"
 
@@ -49,7 +48,8 @@ static_assert(sizeof(Lanes) % sizeof(VF) == 0);
 
 // Per lane, what a perturbed episode of an ensemble ([robust], K > 1) changes: the model error,
 // the push, the input noise and delay (core/srbd/perturbation.h).
-constexpr int kMaxMeasured = policy_num_measured_inputs(kMaxFeet);  // network inputs measured from the state
+constexpr int kMaxMeasured =
+    policy_num_measured_inputs(kMaxFeet);  // network inputs measured from the state
 struct alignas(64) RobustLanes {
   VF inv_mass, weight;      // 1/m', m' g
   VF i_scale, inv_i_scale;  // of the inertia
@@ -233,7 +233,8 @@ uint32_t BatchedKernel::step(Lanes& s, RobustLanes* rl, const Slot* w, VI& inval
     in[policy_input_phase(n, i)] = simd::to_float(s.phase[i]) * inv_T;
   }
   if constexpr (kRobust) {
-    const int M = policy_num_measured_inputs(n);  // measured inputs (the phases are the controller's clock)
+    const int M =
+        policy_num_measured_inputs(n);  // measured inputs (the phases are the controller's clock)
     if (noise) {
       const simd::VU key = reinterpret_cast<simd::VU>(rl->noise_key);
       const simd::VU stepu = reinterpret_cast<simd::VU>(s.steps) * 0x9E3779B1u;
@@ -345,7 +346,8 @@ uint32_t BatchedKernel::step(Lanes& s, RobustLanes* rl, const Slot* w, VI& inval
   const VF inv_ns = select(any_stance, 1.0f / select(any_stance, n_stance, splat(1.0f)), VF{});
   const VF dfz = (mass * (-h_kp * (s.pz - z_start) - h_kd * s.vz)) * inv_ns;
   const VF inv_nsh =
-      inv_ns / vmax(s.pz, splat(static_cast<float>(kAttitudeMinLever_m)));  // foot z = 0: h = max(0.1, z)
+      inv_ns /
+      vmax(s.pz, splat(static_cast<float>(kAttitudeMinLever_m)));  // foot z = 0: h = max(0.1, z)
   const VF tx_share = -tau_y * inv_nsh, ty_share = tau_x * inv_nsh;
   const VF yaw_x = -tau_z * inv_r2, yaw_y = tau_z * inv_r2;
 
