@@ -223,10 +223,6 @@ std::vector<std::string> controller_command(const BenchOptions& o,
     ctrl_args.push_back("--archive");
     ctrl_args.push_back(o.archive);
   }
-  if (!o.archive.empty()) {
-    ctrl_args.push_back("--archive");
-    ctrl_args.push_back(o.archive);
-  }
   return ctrl_args;
 }
 
@@ -241,7 +237,6 @@ std::vector<std::string> relay_command(const BenchOptions& o) {
                                       o.channel_suffix,
                                       "--fifo-priority",
                                       prio};
-  relay_args.insert(relay_args.end(), o.relay_args.begin(), o.relay_args.end());
   relay_args.insert(relay_args.end(), o.relay_args.begin(), o.relay_args.end());
   return relay_args;
 }
