@@ -23,9 +23,14 @@
 #include <string>
 #include <vector>
 
+#include "core/robot/gravity.h"
 #include "core/robot/robot_model.h"
 
 static_assert(sizeof(dReal) == 8, "evoloco needs ODE built in double precision");
+
+namespace urdf {
+class Link;
+}  // namespace urdf
 
 namespace evoloco {
 
@@ -39,17 +44,17 @@ enum class Stepper { kStep, kQuickStep };  // dWorldStep (exact LCP) or dWorldQu
 struct WorldParams {
   double dt_s = 0.001;  // s, physics step
   Stepper stepper = Stepper::kStep;
-  int quick_iterations = 20;                   // dWorldQuickStep iterations
-  Eigen::Vector3d gravity_world{0, 0, -9.81};  // m/s^2
-  double world_cfm = 1e-10;                    // constraint force mixing of joints
-  double world_erp = 0.2;                      // error reduction of joints
-  double mu = 1.0;                             // Coulomb friction coefficient foot/trunk - ground
-  double contact_cfm = 1e-5;                   // contact softness (CFM)
-  double contact_erp = 0.2;                    // contact error reduction
-  double surface_layer_m = 0.001;              // m, allowed penetration before correction
-  double max_correcting_vel = 1.0;             // m/s, cap on contact correction velocity
-  int max_contacts_per_pair = 4;               // contact points per geom pair
-  bool joint_limits = true;                    // hinge stops at the URDF limits
+  int quick_iterations = 20;                               // dWorldQuickStep iterations
+  Eigen::Vector3d gravity_world{0, 0, -kStandardGravity};  // m/s^2
+  double world_cfm = 1e-10;                                // constraint force mixing of joints
+  double world_erp = 0.2;                                  // error reduction of joints
+  double mu = 1.0;                  // Coulomb friction coefficient foot/trunk - ground
+  double contact_cfm = 1e-5;        // contact softness (CFM)
+  double contact_erp = 0.2;         // contact error reduction
+  double surface_layer_m = 0.001;   // m, allowed penetration before correction
+  double max_correcting_vel = 1.0;  // m/s, cap on contact correction velocity
+  int max_contacts_per_pair = 4;    // contact points per geom pair
+  bool joint_limits = true;         // hinge stops at the URDF limits
   // A payload fixed to the trunk that only the simulator knows about (model error): a solid
   // 0.2 x 0.2 x 0.1 m box of this mass whose centre is at payload_offset_trunk (trunk frame).
   double payload_mass_kg = 0;
@@ -147,6 +152,17 @@ class OdeWorld {
     Eigen::Isometry3d parent_to_joint;  // URDF joint origin
     Eigen::Vector3d axis;               // joint axis in the joint frame
   };
+
+  // Construction, in this order (ode_world.cpp).
+  struct UrdfTree;
+  void create_world();  // world, space, contact group, ground, world parameters
+  // Links below the trunk, parents first: a body per moving joint, fixed links merged.
+  void build_link_tree(const RobotModel& robot, const std::shared_ptr<const urdf::Link>& trunk,
+                       UrdfTree& tree);
+  void create_bodies(const UrdfTree& tree);            // mass and inertia of each body
+  void create_collision_shapes(const UrdfTree& tree);  // geoms on the body of their link
+  void create_feet(const RobotModel& robot, const UrdfTree& tree);    // foot contact spheres
+  void create_hinges(const RobotModel& robot, const UrdfTree& tree);  // joints at q = 0
 
   static void near_callback(void* data, dGeomID o1, dGeomID o2);
   void collide(dGeomID o1, dGeomID o2);

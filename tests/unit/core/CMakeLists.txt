@@ -14,3 +14,13 @@ evoloco_add_test(message_codec_test SOURCES transport/message_codec_test.cpp
 evoloco_add_test(message_auth_test SOURCES security/message_auth_test.cpp
                  LIBS core logger_test_samples LABEL unit)
 evoloco_add_test(rate_loop_test SOURCES timing/rate_loop_test.cpp LIBS core LABEL unit)
+# Shared contracts and utilities (docs/architecture.md, "Where the shared pieces live").
+evoloco_add_test(policy_io_test SOURCES srbd/policy_io_test.cpp LIBS core LABEL unit)
+evoloco_add_test(joint_impedance_test SOURCES robot/joint_impedance_test.cpp LIBS core LABEL unit)
+evoloco_add_test(monotonic_clock_test SOURCES timing/monotonic_clock_test.cpp LIBS core LABEL unit)
+evoloco_add_test(child_process_test SOURCES process/child_process_test.cpp LIBS core LABEL unit)
+# No external symbol defined twice in the libraries (an ODR violation no binary may trip yet).
+add_test(NAME duplicate_symbols_test
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/check-duplicate-symbols
+                 ${CMAKE_ARCHIVE_OUTPUT_DIRECTORY})
+set_tests_properties(duplicate_symbols_test PROPERTIES LABELS unit TIMEOUT 120)
