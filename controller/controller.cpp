@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <limits>
 #include <stdexcept>
 
 #include "core/srbd/descriptor.h"
@@ -106,6 +109,12 @@ void Controller::set_archive(const archive_t& archive) {
       std::make_unique<SrbdReference>(world_->runner(), srbd_.com_body, params_.swing_clearance_m);
   nominal_ =
       std::make_unique<SrbdReference>(world_->runner(), srbd_.com_body, params_.swing_clearance_m);
+  cycles_.reset();
+  if (params_.drive.continuous) {
+    CycleLibraryOptions o;
+    o.skip_start_s = params_.drive.skip_start_s;
+    cycles_ = std::make_unique<CycleLibrary>(world_->runner(), archive, setup.rules.steps, o);
+  }
   status_.archive_id = archive.archive_id;
 }
 
@@ -122,57 +131,155 @@ int Controller::cell_for_heading(double heading_rad) const {
   return best;
 }
 
+bool Controller::refuse(const std::string& why) {
+  status_.refusal_text = why;
+  return false;
+}
+
+int Controller::start_cell_for(double heading_world_rad) const {
+  const double relative = wrap_angle(heading_world_rad - yaw_of(last_base_.rot_world));
+  if (!cycles_) return cell_for_heading(relative);
+  // The direction each cell walks over its start transient (before the first switch).
+  int best = -1;
+  double best_d = 1e9;
+  const int e = cycles_->first_entry();
+  for (int c = 0; c < cycles_->num_cells(); ++c) {
+    const auto& cy = cycles_->cycles(c);
+    if (static_cast<int>(cy.size()) <= e) continue;
+    const Eigen::Vector3d d = cy[e].start.p_world - cy[0].start.p_world;
+    const double diff = std::abs(wrap_angle(std::atan2(d.y(), d.x()) - relative));
+    if (diff < best_d) best_d = diff, best = c;
+  }
+  return best;
+}
+
 bool Controller::request(const policy_select_t& r) {
+  status_.refusal_text.clear();
+  const int8_t m = status_.mode;
+  const bool damping = m == controller_status_t::MODE_IDLE || m == controller_status_t::MODE_DAMP;
   switch (r.command) {
     case policy_select_t::COMMAND_DAMP:
+      if (status_.goal_state == controller_status_t::GOAL_ACTIVE) {
+        finish_goal(controller_status_t::GOAL_UNREACHABLE, "goto: cancelled by a damp request");
+      }
+      pending_walk_.reset();
       enter(controller_status_t::MODE_DAMP);
       return true;
     case policy_select_t::COMMAND_STAND:
-      if (status_.mode == controller_status_t::MODE_IDLE ||
-          status_.mode == controller_status_t::MODE_DAMP) {
+      if (damping) {
+        if (last_tilt_rad_ > params_.max_tilt_rad) {
+          return refuse("stand refused: the trunk is tilted " +
+                        std::to_string(static_cast<int>(std::lround(last_tilt_rad_ * 180 / kPi))) +
+                        " deg (faults.max_tilt " +
+                        std::to_string(static_cast<int>(std::lround(params_.max_tilt_rad * 180 / kPi))) +
+                        " deg): the robot lies on its side or back; reset the simulator "
+                        "(evoloco-select --command reset) or right the robot by hand, then stand");
+        }
         status_.faults = 0;
         status_.fault_text.clear();
         enter(controller_status_t::MODE_STAND_UP);
-      } else if (status_.mode == controller_status_t::MODE_WALK) {
+      } else if (m == controller_status_t::MODE_WALK) {
         enter(controller_status_t::MODE_STOP);
       }
       return true;
     case policy_select_t::COMMAND_STOP:
       pending_walk_.reset();
-      if (status_.mode == controller_status_t::MODE_WALK) enter(controller_status_t::MODE_STOP);
+      switch_to_cell_.reset();
+      if (status_.goal_state == controller_status_t::GOAL_ACTIVE) {
+        finish_goal(controller_status_t::GOAL_NONE, "");
+      }
+      drive_ = Drive::cell;
+      if (m == controller_status_t::MODE_WALK) enter(controller_status_t::MODE_STOP);
       return true;
-    case policy_select_t::COMMAND_WALK: {
-      if (!archive_) {
-        status_.fault_text = "walk refused: no archive loaded";
-        return false;
+    case policy_select_t::COMMAND_WALK:
+    case policy_select_t::COMMAND_GOTO: {
+      const bool go_to = r.command == policy_select_t::COMMAND_GOTO;
+      const std::string what = go_to ? "goto" : "walk";
+      if (!archive_) return refuse(what + " refused: no archive loaded");
+      if (damping) {
+        return refuse(what + " refused: stand first (the controller is " +
+                      (m == controller_status_t::MODE_IDLE ? std::string("idle")
+                                                           : "damping" + (status_.fault_text.empty()
+                                                                              ? std::string()
+                                                                              : " after: " +
+                                                                                    status_.fault_text)) +
+                      ")");
       }
-      if (r.by_heading && !std::isfinite(r.heading_rad)) {
-        status_.fault_text = "walk refused: the heading is not a finite number";
-        return false;
+      double heading = 0;
+      if (go_to) {
+        if (!std::isfinite(r.goal_x) || !std::isfinite(r.goal_y) ||
+            (r.has_goal_yaw && !std::isfinite(r.goal_yaw))) {
+          return refuse("goto refused: the goal is not a finite number");
+        }
+        if (!cycles_) return refuse("goto refused: needs drive.continuous (gait cycles)");
+        const Eigen::Vector2d d = Eigen::Vector2d(r.goal_x, r.goal_y) - last_base_.pos_world.head<2>();
+        heading = std::atan2(d.y(), d.x());
+        goal_ = Eigen::Vector2d(r.goal_x, r.goal_y);
+        has_goal_yaw_ = r.has_goal_yaw;
+        goal_yaw_rad_ = r.goal_yaw;
+        goal_best_m_ = d.norm();
+        goal_best_at_s_ = walk_time_s_;
+        goal_stopping_ = false;
+        status_.goal_x = r.goal_x;
+        status_.goal_y = r.goal_y;
+        status_.goal_distance_m = d.norm();
+        if (d.norm() <= params_.drive.goto_tolerance_m && m == controller_status_t::MODE_STAND) {
+          status_.goal_state = controller_status_t::GOAL_REACHED;
+          return true;
+        }
+        status_.goal_state = controller_status_t::GOAL_ACTIVE;
+      } else if (r.by_heading) {
+        if (!std::isfinite(r.heading_rad)) {
+          return refuse("walk refused: the heading is not a finite number");
+        }
+        heading = r.heading_rad;
       }
-      const int cell = r.by_heading ? cell_for_heading(r.heading_rad) : r.cell;
-      if (cell < 0 || cell >= archive_->num_cells || !archive_->cells[cell].filled) {
-        status_.fault_text = "walk refused: cell " + std::to_string(cell) + " is not filled";
-        return false;
+      const int cell = go_to || r.by_heading ? start_cell_for(heading) : r.cell;
+      if (!archive_ || cell < 0 || cell >= archive_->num_cells || !archive_->cells[cell].filled) {
+        if (go_to) status_.goal_state = controller_status_t::GOAL_NONE;
+        return refuse(what + " refused: cell " + std::to_string(cell) + " is not filled");
       }
-      if (status_.mode == controller_status_t::MODE_WALK) {
-        if (cell == status_.active_cell) return true;
-        pending_walk_ = cell;  // finish this walk first
-        enter(controller_status_t::MODE_STOP);
-        return true;
+      if (!go_to && status_.goal_state == controller_status_t::GOAL_ACTIVE) {
+        finish_goal(controller_status_t::GOAL_NONE, "");  // a walk replaces the goto
       }
-      if (status_.mode == controller_status_t::MODE_IDLE ||
-          status_.mode == controller_status_t::MODE_DAMP) {
-        status_.fault_text = "walk refused: stand first";
-        return false;
+      const Drive before = drive_;
+      drive_ = go_to ? Drive::go_to : (r.by_heading ? Drive::heading : Drive::cell);
+      if (drive_ != Drive::cell) {
+        if (before == Drive::cell || std::abs(wrap_angle(heading - asked_heading_rad_)) > 0.35) {
+          hold_correction_rad_ = 0;
+          heading_since_s_ = walk_time_s_;
+        }
+        asked_heading_rad_ = heading;
       }
-      pending_walk_ = cell;  // taken at the next tick in STAND (after STAND_UP / STOP)
-      return true;
+      return request_walk(cell);
     }
     default:
-      status_.fault_text = "unknown command " + std::to_string(r.command);
-      return false;
+      return refuse("unknown command " + std::to_string(r.command));
   }
+}
+
+bool Controller::request_walk(int cell) {
+  if (status_.mode == controller_status_t::MODE_WALK) {
+    if (cycles_) {
+      // Continuous: the next gait-cycle boundary takes it (heading and goto choose there).
+      if (drive_ == Drive::cell && cell != status_.active_cell) switch_to_cell_ = cell;
+      if (drive_ != Drive::cell) switch_to_cell_.reset();
+      return true;
+    }
+    if (cell == status_.active_cell) return true;
+    pending_walk_ = cell;  // finish this walk first
+    enter(controller_status_t::MODE_STOP);
+    return true;
+  }
+  pending_walk_ = cell;  // taken at the next tick in STAND (after STAND_UP / STOP)
+  return true;
+}
+
+void Controller::finish_goal(int8_t goal_state, const std::string& text) {
+  status_.goal_state = goal_state;
+  goal_stopping_ = false;
+  if (!text.empty()) status_.refusal_text = text;
+  if (drive_ == Drive::go_to) drive_ = Drive::cell;
 }
 
 void Controller::enter(int8_t mode) {
@@ -187,6 +294,9 @@ void Controller::fault(int32_t bit, const std::string& text) {
   status_.faults |= bit;
   status_.fault_text = text;
   pending_walk_.reset();
+  if (status_.goal_state == controller_status_t::GOAL_ACTIVE) {
+    finish_goal(controller_status_t::GOAL_UNREACHABLE, "goto: stopped by a fault: " + text);
+  }
   enter(controller_status_t::MODE_DAMP);
 }
 
@@ -285,6 +395,8 @@ const joint_command_t& Controller::tick(const robot_state_t& s) {
   }
   const double dt = params_.dt_s;
   mode_time_s_ += dt;
+  last_base_ = base_pose_of(s);
+  last_tilt_rad_ = std::acos(std::clamp(last_base_.rot_world(2, 2), -1.0, 1.0));
   if (!check_safety(s)) {
     fill_damping(s);
     return command_;
@@ -322,11 +434,82 @@ const joint_command_t& Controller::tick(const robot_state_t& s) {
       stop_tick();
       break;
   }
+  drive_tick(s);
   return command_;
+}
+
+void Controller::drive_tick(const robot_state_t&) {
+  const bool walking = status_.mode == controller_status_t::MODE_WALK;
+  const Eigen::Vector2d trunk = last_base_.pos_world.head<2>();
+  if (walking) {
+    walk_time_s_ += params_.dt_s;
+    if (path_decimation_++ % 10 == 0) path_.add(walk_time_s_, trunk.x(), trunk.y());
+  }
+  if (status_.goal_state == controller_status_t::GOAL_ACTIVE ||
+      status_.goal_state == controller_status_t::GOAL_REACHED ||
+      status_.goal_state == controller_status_t::GOAL_UNREACHABLE) {
+    status_.goal_distance_m = (goal_ - trunk).norm();
+  }
+  status_.has_heading = walking && drive_ != Drive::cell;
+  if (drive_ == Drive::go_to) {
+    const Eigen::Vector2d d = goal_ - trunk;
+    status_.asked_heading_rad = std::atan2(d.y(), d.x());
+  } else {
+    status_.asked_heading_rad = drive_ == Drive::heading ? asked_heading_rad_ : 0.0;
+  }
+  if (!walking || drive_ != Drive::go_to ||
+      status_.goal_state != controller_status_t::GOAL_ACTIVE) {
+    return;
+  }
+  const double dist = status_.goal_distance_m;
+  const DriveParams& p = params_.drive;
+  if (dist <= p.goto_stop_radius_m) {
+    goal_stopping_ = true;
+    enter(controller_status_t::MODE_STOP);
+    return;
+  }
+  if (dist < goal_best_m_ - 0.05) {
+    goal_best_m_ = dist;
+    goal_best_at_s_ = walk_time_s_;
+  } else if (walk_time_s_ - goal_best_at_s_ > p.goto_no_progress_s) {
+    char text[200];
+    std::snprintf(text, sizeof text,
+                  "goto: unreachable, no progress for %.0f s; stopped %.2f m from the goal",
+                  p.goto_no_progress_s, dist);
+    finish_goal(controller_status_t::GOAL_UNREACHABLE, text);
+    enter(controller_status_t::MODE_STOP);
+  }
 }
 
 void Controller::start_walk(const robot_state_t& s, int cell) {
   const BasePose measured = base_pose_of(s);
+  walk_time_s_ = 0;
+  heading_since_s_ = 0;
+  hold_correction_rad_ = 0;
+  path_.clear();
+  path_decimation_ = 0;
+  switch_to_cell_.reset();
+  goal_best_at_s_ = 0;
+  if (cycles_ && !cycles_->cycles(cell).empty()) {
+    MeasuredBase m;
+    m.pos_world = measured.pos_world;
+    m.rot_world = measured.rot_world;
+    m.linvel_world.setZero();
+    m.angvel_body.setZero();
+    std::array<Eigen::Vector3d, kMaxWbikLegs> centres;
+    wbik_.foot_positions_world(measured, q_meas_, centres);
+    for (int i = 0; i < legs_; ++i)
+      m.foot_pos_world[i] = centres[i] - Eigen::Vector3d(0, 0, robot_.legs()[i].foot_radius);
+    restart_cycle(cell, 0, m, false);
+    ik_base_.pos_world = reference_->sample().base_pos_world;
+    ik_base_.rot_world = reference_->sample().base_rot_world;
+    q_d_ = q_stand_;
+    qd_prev_.setZero();
+    enter(controller_status_t::MODE_WALK);
+    status_.active_cell = cell;
+    reference_msg_.cell = cell;
+    return;
+  }
   const archive_cell_t& c = archive_->cells[cell];
   reference_->start(
       c.params, measured.pos_world.x(), measured.pos_world.y(), yaw_of(measured.rot_world),
@@ -374,7 +557,15 @@ void Controller::walk_tick(const robot_state_t& s) {
       measured.foot_pos_world[i] = centres[i] - Eigen::Vector3d(0, 0, robot_.legs()[i].foot_radius);
   }
   const SrbdSetup& setup = world_->setup();
-  if (params_.stop_at_episode_end &&
+  if (cycles_ && params_.drive.resync == DriveParams::Resync::robot_feet &&
+      !(params_.closed_loop && params_.closed_loop_channels.feet) &&
+      reference_->step_index() + 1 >= cycles_->cycle_steps()) {
+    std::array<Eigen::Vector3d, kMaxWbikLegs> centres;
+    wbik_.foot_positions_world(b, q_meas_, centres);
+    for (int i = 0; i < legs_; ++i)
+      measured.foot_pos_world[i] = centres[i] - Eigen::Vector3d(0, 0, robot_.legs()[i].foot_radius);
+  }
+  if (!cycles_ && params_.stop_at_episode_end &&
       reference_->time_s() + 0.5 * params_.dt_s >= setup.rules.steps * setup.model.dt_s) {
     enter(controller_status_t::MODE_STOP);  // the episode is over
     stop_tick();
@@ -383,6 +574,9 @@ void Controller::walk_tick(const robot_state_t& s) {
   const ReferenceSample& ref =
       reference_->advance(params_.dt_s, params_.closed_loop ? &measured : nullptr);
   if (params_.closed_loop) nominal_->advance(params_.dt_s, nullptr);
+  if (cycles_ && reference_->valid() && reference_->step_index() >= cycles_->cycle_steps()) {
+    on_cycle_boundary(s, measured);  // ref (the reference's sample) now starts the next cycle
+  }
   if (!reference_->valid()) {
     status_.fault_text = "the SRBD reference diverged: stopping";
     enter(controller_status_t::MODE_STOP);
@@ -468,7 +662,114 @@ void Controller::stop_tick() {
     q_stand_ = q_d_;  // hold this stance
     enter(controller_status_t::MODE_STAND);
     reference_msg_.cell = -1;
+    walk_entry_ = -1;
+    if (goal_stopping_) {
+      const double dist = (goal_ - last_base_.pos_world.head<2>()).norm();
+      status_.goal_distance_m = dist;
+      if (dist <= params_.drive.goto_tolerance_m) {
+        finish_goal(controller_status_t::GOAL_REACHED, "");
+      } else {
+        char text[160];
+        std::snprintf(text, sizeof text,
+                      "goto: stopped %.2f m from the goal (tolerance %.2f m)", dist,
+                      params_.drive.goto_tolerance_m);
+        finish_goal(controller_status_t::GOAL_UNREACHABLE, text);
+      }
+    }
   }
+}
+
+void Controller::on_cycle_boundary(const robot_state_t&, const MeasuredBase& measured) {
+  const int cell = status_.active_cell;
+  const DriveParams& p = params_.drive;
+  const int n = reference_->step_index() / cycles_->cycle_steps();
+  int next = walk_entry_ + n;
+  if (next > cycles_->last(cell)) next = cycles_->loop_start(cell);
+  int to_cell = cell, to_cycle = next;
+  const SrbdState& current = reference_->current_state();
+  const bool settled = walk_time_s_ + 0.5 * params_.dt_s >= p.skip_start_s;
+  const bool from_reference = p.resync == DriveParams::Resync::none;
+  if (drive_ == Drive::cell) {
+    if (switch_to_cell_ && settled) {
+      const int j = best_entry(*cycles_, *switch_to_cell_, current,
+                               std::numeric_limits<double>::infinity());
+      if (j >= 0) to_cell = *switch_to_cell_, to_cycle = j;
+      switch_to_cell_.reset();
+    }
+  } else if (settled) {
+    const Eigen::Vector2d trunk = last_base_.pos_world.head<2>();
+    double target = asked_heading_rad_;
+    if (drive_ == Drive::go_to) target = std::atan2(goal_.y() - trunk.y(), goal_.x() - trunk.x());
+    double walked = 0;
+    if (path_.direction(p.hold_window_s, heading_since_s_, 0.03, walked)) {
+      status_.walked_heading_rad = walked;
+      const double e = wrap_angle(target - walked);
+      // Integrate only while the cycles played could walk the corrected direction (no wind-up
+      // during a turn the repertoire cannot make in one cycle).
+      if (std::abs(wrap_angle(last_predicted_dir_rad_ - last_target_rad_)) < 0.25 &&
+          std::abs(e) < 0.7) {
+        hold_correction_rad_ = std::clamp(hold_correction_rad_ + p.hold_gain * e,
+                                          -p.hold_max_correction_rad, p.hold_max_correction_rad);
+      }
+    }
+    double yaw = yaw_of(measured.rot_world);
+    if (from_reference) yaw = heading_yaw(reference_->to_world(current.R_world_body));
+    const double goal_yaw = drive_ == Drive::go_to && has_goal_yaw_
+                                ? goal_yaw_rad_
+                                : std::numeric_limits<double>::quiet_NaN();
+    const CycleChoice c = choose_cycle(*cycles_, current, cell, next, yaw,
+                                       wrap_angle(target + hold_correction_rad_), goal_yaw, p);
+    if (c.cell >= 0) to_cell = c.cell, to_cycle = c.cycle;
+    last_predicted_dir_rad_ = c.predicted_dir_rad;
+    last_target_rad_ = wrap_angle(target + hold_correction_rad_);
+    static const bool debug = std::getenv("EVOLOCO_DRIVE_DEBUG") != nullptr;
+    if (debug) {
+      std::fprintf(stderr,
+                   "drive t %.2f yaw %.0f target %.0f corr %.0f walked %.0f -> cell %d cycle %d "
+                   "pred %.0f cost %.2f (own %d/%d)\n",
+                   walk_time_s_, yaw * 57.3, target * 57.3, hold_correction_rad_ * 57.3,
+                   status_.walked_heading_rad * 57.3, c.cell, c.cycle, c.predicted_dir_rad * 57.3,
+                   c.cost, cell, next);
+    }
+  }
+  restart_cycle(to_cell, to_cycle, measured, from_reference);
+}
+
+void Controller::restart_cycle(int cell, int cycle, const MeasuredBase& measured,
+                               bool from_reference) {
+  SrbdState e = cycles_->cycles(cell)[cycle].start;
+  Eigen::Vector3d p_world;
+  double yaw_world;
+  if (from_reference && reference_->running()) {
+    const SrbdState& cur = reference_->current_state();
+    p_world = reference_->to_world(cur.p_world);
+    yaw_world = heading_yaw(reference_->to_world(cur.R_world_body));
+  } else {
+    p_world = measured.pos_world + measured.rot_world * srbd_.com_body;
+    yaw_world = yaw_of(measured.rot_world);
+  }
+  const double anchor_yaw = wrap_angle(yaw_world - heading_yaw(e.R_world_body));
+  const Eigen::Matrix3d Ra = rz(anchor_yaw);
+  const Eigen::Vector3d anchor =
+      Eigen::Vector3d(p_world.x(), p_world.y(), 0) -
+      Ra * Eigen::Vector3d(e.p_world.x(), e.p_world.y(), 0);
+  if (!from_reference && params_.drive.resync == DriveParams::Resync::robot_feet) {
+    for (int i = 0; i < e.num_feet; ++i) {
+      FootState& f = e.feet[i];
+      if (!f.stance && f.phase % cycles_->cycle_steps() != 0) continue;  // in the air
+      const Eigen::Vector3d foot = Ra.transpose() * (measured.foot_pos_world[i] - anchor);
+      f.position_world.x() = foot.x();
+      f.position_world.y() = foot.y();
+    }
+  }
+  const std::span<const float> params(archive_->cells[cell].params);
+  reference_->start_from(params, e, anchor.x(), anchor.y(), anchor_yaw,
+                         params_.closed_loop ? params_.closed_loop_gain : 0.0,
+                         params_.closed_loop_channels);
+  if (params_.closed_loop) nominal_->start_from(params, e, anchor.x(), anchor.y(), anchor_yaw, 0.0);
+  walk_entry_ = cycle;
+  status_.active_cell = cell;
+  reference_msg_.cell = cell;
 }
 
 void Controller::fill_reference_message(const ReferenceSample& r, int64_t utime) {

@@ -18,6 +18,8 @@
 #include <optional>
 #include <string>
 
+#include "controller/cycle_library.h"
+#include "controller/drive.h"
 #include "controller/impedance.h"
 #include "controller/srbd_reference.h"
 #include "controller/wbik.h"
@@ -49,6 +51,7 @@ struct ControllerParams {
   double min_base_height_m = 0.2;  // fault below this trunk height
   double damping_kd = 2.0;         // N m s/rad, own damping command (when not relying on the robot)
   WbikOptions wbik;
+  DriveParams drive;  // continuous walks, heading hold, goto
 };
 
 class Controller {
@@ -82,6 +85,7 @@ class Controller {
   const srbd_reference_t& reference_message() const { return reference_msg_; }
   // Status fields this class owns (mode, cell, archive id, WBIK, faults); timing is the loop's.
   controller_status_t& status() { return status_; }
+  const controller_status_t& status() const { return status_; }
   const SrbdReference* reference() const { return reference_.get(); }
   /// The open-loop plan of the walk (the policy's own SRBD episode from the walk's anchor):
   /// in closed loop a shadow reference that is never re-synchronised, else reference().
@@ -91,6 +95,10 @@ class Controller {
   }
   // Nearest filled cell to a heading, -1 without an archive or cells.
   int cell_for_heading(double heading_rad) const;
+  /// The gait cycles of the loaded archive (null without one or with drive.continuous off).
+  const CycleLibrary* cycle_library() const { return cycles_.get(); }
+  /// Gait cycle of the active cell being played (continuous walks), -1 otherwise.
+  int active_cycle() const { return walk_entry_; }
 
  private:
   void enter(int8_t mode);
@@ -107,6 +115,16 @@ class Controller {
              const std::array<Eigen::Vector3d, kMaxWbikLegs>& foot_vel_world);
   void fill_reference_message(const ReferenceSample& s, int64_t utime);
   bool check_safety(const robot_state_t& state);
+  bool refuse(const std::string& why);
+  // A walk request (by cell, by heading or to a goal) once the target is known.
+  bool request_walk(int cell);
+  // The cell to start a walk with towards a world heading, from the robot's yaw.
+  int start_cell_for(double heading_world_rad) const;
+  // Continuous walks: the next gait cycle at a boundary, placed per drive.resync.
+  void on_cycle_boundary(const robot_state_t& state, const MeasuredBase& measured);
+  void restart_cycle(int cell, int cycle, const MeasuredBase& measured, bool from_reference);
+  void drive_tick(const robot_state_t& state);
+  void finish_goal(int8_t goal_state, const std::string& text);
 
   const RobotModel& robot_;
   ControllerParams params_;
@@ -119,7 +137,28 @@ class Controller {
   std::unique_ptr<SrbdWorld> world_;
   std::unique_ptr<SrbdReference> reference_;
   std::unique_ptr<SrbdReference> nominal_;  // closed loop: the open-loop plan (shadow)
+  std::unique_ptr<CycleLibrary> cycles_;    // continuous walks
 
+  // Driving: what the walk is for. cell: one cell (looped); heading: hold asked_heading_;
+  // go_to: walk to goal_, then stop.
+  enum class Drive { cell, heading, go_to };
+  Drive drive_ = Drive::cell;
+  int walk_entry_ = -1;                  // cycle the reference (re)started from
+  std::optional<int> switch_to_cell_;    // walk --cell while walking: at the next boundary
+  double asked_heading_rad_ = 0;
+  double hold_correction_rad_ = 0;       // accumulated heading correction
+  double last_predicted_dir_rad_ = 0, last_target_rad_ = 1e9;  // the last choice
+  double heading_since_s_ = 0;           // walk time when the asked heading last changed much
+  double walk_time_s_ = 0;               // s since the walk started
+  Eigen::Vector2d goal_ = Eigen::Vector2d::Zero();
+  bool has_goal_yaw_ = false;
+  double goal_yaw_rad_ = 0;
+  double goal_best_m_ = 0, goal_best_at_s_ = 0;  // progress watch
+  bool goal_stopping_ = false;           // the goto asked for the stop
+  PathWindow path_;
+  int path_decimation_ = 0;
+  BasePose last_base_;                   // newest measured trunk pose
+  double last_tilt_rad_ = 0;
   joint_command_t command_{};  // {}: LCM types do not initialise their fields
   srbd_reference_t reference_msg_{};
   controller_status_t status_{};

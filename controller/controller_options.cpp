@@ -41,6 +41,35 @@ void add_controller_options(po::options_description& o) {
       po::value<std::string>()->default_value("position velocity yaw yaw_rate"),
       "closed loop: what is fed back, any of position velocity yaw yaw_rate height attitude "
       "angular_velocity feet, or all (the whole base state and the stance feet)")(
+      "drive.continuous", po::value<bool>()->default_value(true),
+      "walks go on gait cycle after gait cycle until stopped (false: one policy episode)")(
+      "drive.resync", po::value<std::string>()->default_value("robot"),
+      "where each next gait cycle starts: none (where the reference is), robot (the measured "
+      "COM and yaw), robot_feet (also the stance feet at the robot's feet)")(
+      "drive.hold_window_s", po::value<double>()->default_value(1.2),
+      "s, window of the measured walked direction the heading hold corrects")(
+      "drive.hold_gain", po::value<double>()->default_value(0.5),
+      "heading hold: correction += gain * error at each boundary")(
+      "drive.hold_max_correction_deg", po::value<double>()->default_value(45.0),
+      "deg, bound of the heading hold's accumulated correction")(
+      "drive.max_mismatch", po::value<double>()->default_value(1.0),
+      "a cycle whose start state differs more from the current one is never switched to")(
+      "drive.mismatch_weight_deg", po::value<double>()->default_value(30.0),
+      "deg of heading error one unit of state mismatch costs when choosing a cycle")(
+      "drive.switch_penalty_deg", po::value<double>()->default_value(1.0),
+      "deg, staying with the current cell is preferred by this much")(
+      "drive.min_cycle_distance", po::value<double>()->default_value(0.03),
+      "m, cycles walking less are not chosen to hold a heading")(
+      "drive.goto_stop_radius", po::value<double>()->default_value(0.12),
+      "m, goto: stop walking this close to the goal")(
+      "drive.goto_tolerance", po::value<double>()->default_value(0.25),
+      "m, goto: reached when the robot stands this close")(
+      "drive.goto_no_progress_s", po::value<double>()->default_value(8.0),
+      "s, goto: unreachable (stop) after this long without getting 5 cm closer")(
+      "drive.goto_yaw_weight", po::value<double>()->default_value(0.3),
+      "goto with a final yaw: cost per rad of yaw error, against heading error")(
+      "drive.skip_start_s", po::value<double>()->default_value(1.0),
+      "s, a walk's start transient: no cell switch before")(
       "faults.max_tilt", po::value<double>()->default_value(0.8), "rad, trunk tilt -> damping")(
       "faults.min_height", po::value<double>()->default_value(0.2), "m, trunk height -> damping");
 }
@@ -132,6 +161,30 @@ ControllerParams controller_params(const Config& c, const RobotModel& robot,
   p.closed_loop = c.get<bool>("reference.closed_loop");
   p.closed_loop_gain = c.get_in_range<double>("reference.closed_loop_gain", 1e-6, 1.0);
   p.closed_loop_channels = closed_loop_channels(c, "reference.closed_loop_channels");
+  DriveParams& d = p.drive;
+  d.continuous = c.get<bool>("drive.continuous");
+  const std::string resync = c.get<std::string>("drive.resync");
+  if (resync == "none")
+    d.resync = DriveParams::Resync::none;
+  else if (resync == "robot")
+    d.resync = DriveParams::Resync::robot;
+  else if (resync == "robot_feet")
+    d.resync = DriveParams::Resync::robot_feet;
+  else
+    c.fail("drive.resync", "must be none, robot or robot_feet");
+  constexpr double kDeg = 3.14159265358979323846 / 180.0;
+  d.hold_window_s = c.get_in_range<double>("drive.hold_window_s", 0.1, 10.0);
+  d.hold_gain = c.get_in_range<double>("drive.hold_gain", 0.0, 2.0);
+  d.hold_max_correction_rad = kDeg * c.get_in_range<double>("drive.hold_max_correction_deg", 0.0, 180.0);
+  d.max_mismatch = c.get_in_range<double>("drive.max_mismatch", 0.0, 1e6);
+  d.mismatch_weight_rad = kDeg * c.get_in_range<double>("drive.mismatch_weight_deg", 0.0, 1e6);
+  d.switch_penalty_rad = kDeg * c.get_in_range<double>("drive.switch_penalty_deg", 0.0, 180.0);
+  d.min_cycle_distance_m = c.get_in_range<double>("drive.min_cycle_distance", 0.0, 10.0);
+  d.goto_stop_radius_m = c.get_in_range<double>("drive.goto_stop_radius", 0.0, 10.0);
+  d.goto_tolerance_m = c.get_in_range<double>("drive.goto_tolerance", 0.0, 10.0);
+  d.goto_no_progress_s = c.get_in_range<double>("drive.goto_no_progress_s", 0.1, 1e6);
+  d.goto_yaw_weight = c.get_in_range<double>("drive.goto_yaw_weight", 0.0, 100.0);
+  d.skip_start_s = c.get_in_range<double>("drive.skip_start_s", 0.0, 60.0);
   p.max_tilt_rad = c.get_in_range<double>("faults.max_tilt", 0.01, 3.2);
   p.min_base_height_m = c.get_in_range<double>("faults.min_height", -10.0, 10.0);
   return p;

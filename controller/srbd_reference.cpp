@@ -32,6 +32,13 @@ Eigen::Matrix3d SrbdReference::to_world(const Eigen::Matrix3d& R_srbd) const {
 void SrbdReference::start(std::span<const float> params, double anchor_x, double anchor_y,
                           double anchor_yaw, double closed_loop_gain,
                           const ClosedLoopChannels& feedback) {
+  start_from(params, runner_.model().initial_state(), anchor_x, anchor_y, anchor_yaw,
+             closed_loop_gain, feedback);
+}
+
+void SrbdReference::start_from(std::span<const float> params, const SrbdState& initial,
+                               double anchor_x, double anchor_y, double anchor_yaw,
+                               double closed_loop_gain, const ClosedLoopChannels& feedback) {
   params_.assign(params.begin(), params.end());
   anchor_R_ = rz(anchor_yaw);
   anchor_p_ = Eigen::Vector3d(anchor_x, anchor_y, 0);
@@ -44,7 +51,7 @@ void SrbdReference::start(std::span<const float> params, double anchor_x, double
   const SrbdModel& model = runner_.model();
   const Gait& gait = model.gait();
   const double dt = model.parameters().options.dt_s;
-  next_ = model.initial_state();
+  next_ = initial;
   for (int i = 0; i < next_.num_feet; ++i) {
     const FootState& f = next_.feet[i];
     if (!f.stance) {

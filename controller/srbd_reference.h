@@ -73,7 +73,16 @@ class SrbdReference {
   // of the way to the measured one before each SRBD step (1: replace it).
   void start(std::span<const float> params, double anchor_x, double anchor_y, double anchor_yaw,
              double closed_loop_gain, const ClosedLoopChannels& feedback = {});
+  /// Starts the policy from `initial` (a state of the policy's own episode, its frame) placed at
+  /// the anchor: a walk that goes on from a gait-cycle boundary (controller/cycle_library.h).
+  void start_from(std::span<const float> params, const SrbdState& initial, double anchor_x,
+                  double anchor_y, double anchor_yaw, double closed_loop_gain,
+                  const ClosedLoopChannels& feedback = {});
   bool running() const { return running_; }
+  /// SRBD steps since the (re)start: the sample is at state step_index() (plus interpolation).
+  int step_index() const { return k_; }
+  /// The SRBD state at step_index(), in the SRBD's frame.
+  const SrbdState& current_state() const { return prev_; }
   double time_s() const { return t_s_; }
   // Advances the control clock by dt_s (steps the SRBD when needed) and samples it.
   // `measured` is used in closed loop, may be null otherwise.

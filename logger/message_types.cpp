@@ -178,6 +178,14 @@ void flatten_fields(const controller_status_t& m, RowBuilder& r) {
   r.field("wbik_iterations", m.wbik_iterations);
   r.field("faults", m.faults);
   r.field("fault_text", m.fault_text);
+  r.field("refusal_text", m.refusal_text);
+  r.field("has_heading", m.has_heading);
+  r.field("asked_heading_rad", m.asked_heading_rad);
+  r.field("walked_heading_rad", m.walked_heading_rad);
+  r.field("goal_state", m.goal_state);
+  r.field("goal_x", m.goal_x);
+  r.field("goal_y", m.goal_y);
+  r.field("goal_distance_m", m.goal_distance_m);
   r.field("dropped_undecodable", m.dropped_undecodable);
   r.field("dropped_auth", m.dropped_auth);
   r.field("dropped_invalid", m.dropped_invalid);
@@ -209,6 +217,10 @@ void flatten_fields(const policy_select_t& m, RowBuilder& r) {
   r.field("by_heading", m.by_heading);
   r.field("cell", m.cell);
   r.field("heading_rad", m.heading_rad);
+  r.field("goal_x", m.goal_x);
+  r.field("goal_y", m.goal_y);
+  r.field("has_goal_yaw", m.has_goal_yaw);
+  r.field("goal_yaw", m.goal_yaw);
   flatten_auth(m.auth, r);
 }
 

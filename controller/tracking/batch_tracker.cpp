@@ -29,7 +29,10 @@ CellTracking track_cell(const RobotModel& robot, const SimulatorParams& sim_para
                         const TrackOptions& options) {
   Simulator sim(robot, sim_params);
   sim.reset();
-  Controller ctrl(robot, ctrl_params);
+  // One episode of the cell against its own plan: no gait-cycle chaining.
+  ControllerParams params = ctrl_params;
+  params.drive.continuous = false;
+  Controller ctrl(robot, params);
   ctrl.set_archive(archive);
   CellTracking out;
   out.cell = cell;

@@ -1,0 +1,77 @@
+#pragma once
+// Driving the robot with the repertoire (docs/controller.md "Driving"): which gait cycle a walk
+// plays next. At every gait-cycle boundary the walk goes on with a cycle of the cycle library
+// (controller/cycle_library.h): the next one of its cell, or, holding a heading, the cycle of
+// any cell whose start matches the current state and whose walked direction, from the robot's
+// yaw, best corrects the direction the robot measurably walked (a repertoire-level loop in the
+// spirit of Intelligent Trial and Error: the map's prior per cycle, corrected by measurement).
+#include <Eigen/Dense>
+
+#include <array>
+#include <cmath>
+
+#include "controller/cycle_library.h"
+
+namespace evoloco {
+
+struct DriveParams {
+  /// Walks go on cycle after cycle until stopped (false: one episode of the policy, as evolved).
+  bool continuous = true;
+  /// At each boundary the next cycle is placed at: the reference itself (none), the measured
+  /// robot's COM and yaw (robot), and also with its stance feet where the robot's feet are
+  /// (robot_feet).
+  enum class Resync { none, robot, robot_feet };
+  Resync resync = Resync::robot;
+  double hold_window_s = 1.2;           ///< s, window of the measured walked direction
+  double hold_gain = 0.5;               ///< correction += gain * error, per boundary
+  double hold_max_correction_rad = 0.8;  ///< bound of the accumulated correction
+  double max_mismatch = 0.6;            ///< a cycle whose start differs more is never entered
+  double mismatch_weight_rad = 0.5;     ///< cost of a unit of mismatch, as a heading error
+  double switch_penalty_rad = 0.02;     ///< staying with the cell is preferred by this much
+  double min_cycle_distance_m = 0.03;   ///< cycles walking less have no direction worth holding
+  double goto_stop_radius_m = 0.12;     ///< goto: stop when the trunk is this close
+  double goto_tolerance_m = 0.25;       ///< goto: reached when it stands this close
+  double goto_no_progress_s = 8.0;      ///< goto: unreachable after this long without progress
+  double goto_yaw_weight = 0.3;         ///< goto with a final yaw: cost per rad of yaw error
+  double skip_start_s = 1.0;            ///< a walk's start transient: no switch before
+};
+
+/// The robot's trunk path, sampled at a fixed rate, in a fixed ring (no allocation).
+class PathWindow {
+ public:
+  static constexpr int kCapacity = 1024;
+  void clear() { n_ = 0; }
+  void add(double t_s, double x, double y);
+  /// Direction (rad, world) of the displacement over the last `window_s`, from samples taken
+  /// at or after `since_s`; false when that covers less than the window or less than min_m.
+  bool direction(double window_s, double since_s, double min_m, double& dir_rad) const;
+
+ private:
+  struct Sample {
+    double t_s, x, y;
+  };
+  std::array<Sample, kCapacity> ring_{};
+  int head_ = 0, n_ = 0;
+};
+
+/// A cycle to play next and why.
+struct CycleChoice {
+  int cell = -1;
+  int cycle = -1;
+  double predicted_dir_rad = 0;  ///< world direction the cycle walks from the given yaw
+  double cost = 0;
+};
+
+/// The cycle of `library` that best walks towards target_dir_rad (world) from `current` (the
+/// SRBD state at the boundary) with the robot's yaw `yaw_world`: the cell's own next cycle
+/// (`own_cell`, `own_next`; -1: none) or the best-matching cycle of another cell. With a finite
+/// goal_yaw, cycles turning towards it are preferred. cell -1 when nothing can be entered.
+CycleChoice choose_cycle(const CycleLibrary& library, const SrbdState& current, int own_cell,
+                         int own_next, double yaw_world, double target_dir_rad, double goal_yaw,
+                         const DriveParams& params);
+
+/// Best-matching entry (cycle index) of `cell` for `current`, -1 when none within max_mismatch.
+int best_entry(const CycleLibrary& library, int cell, const SrbdState& current,
+               double max_mismatch, double* mismatch_out = nullptr);
+
+}  // namespace evoloco
