@@ -84,7 +84,7 @@ void ControllerNode::on_state(const robot_state_t& msg) {
 
 void ControllerNode::on_select(const policy_select_t& msg) {
   if (!controller_.request(msg)) {
-    std::fprintf(stderr, "evoloco-controller: %s\n", controller_.status().fault_text.c_str());
+    std::fprintf(stderr, "evoloco-controller: %s\n", controller_.status().refusal_text.c_str());
   }
   publish_status(wall_utime());
 }

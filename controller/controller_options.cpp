@@ -70,6 +70,8 @@ void add_controller_options(po::options_description& o) {
       "goto with a final yaw: cost per rad of yaw error, against heading error")(
       "drive.skip_start_s", po::value<double>()->default_value(1.0),
       "s, a walk's start transient: no cell switch before")(
+      "drive.max_play_s", po::value<double>()->default_value(4.0),
+      "s, cycles starting later in a policy's episode are not played (0: up to its end)")(
       "faults.max_tilt", po::value<double>()->default_value(0.8), "rad, trunk tilt -> damping")(
       "faults.min_height", po::value<double>()->default_value(0.2), "m, trunk height -> damping");
 }
@@ -185,6 +187,7 @@ ControllerParams controller_params(const Config& c, const RobotModel& robot,
   d.goto_no_progress_s = c.get_in_range<double>("drive.goto_no_progress_s", 0.1, 1e6);
   d.goto_yaw_weight = c.get_in_range<double>("drive.goto_yaw_weight", 0.0, 100.0);
   d.skip_start_s = c.get_in_range<double>("drive.skip_start_s", 0.0, 60.0);
+  d.max_play_s = c.get_in_range<double>("drive.max_play_s", 0.0, 3600.0);
   p.max_tilt_rad = c.get_in_range<double>("faults.max_tilt", 0.01, 3.2);
   p.min_base_height_m = c.get_in_range<double>("faults.min_height", -10.0, 10.0);
   return p;

@@ -35,7 +35,11 @@ CycleLibrary::CycleLibrary(const PolicyRunner& runner, const archive_t& archive,
       if (ok && k % cycle_steps_ == 0) boundaries.push_back(s);
     }
     // boundaries[j] starts cycle j; the last one only ends the one before.
-    for (size_t j = 0; j + 1 < boundaries.size(); ++j) {
+    size_t playable = boundaries.size();
+    if (options.max_play_s > 0) {
+      playable = std::min(playable, static_cast<size_t>(options.max_play_s / cycle_s_ + 1e-9) + 1);
+    }
+    for (size_t j = 0; j + 1 < playable; ++j) {
       const SrbdState& a = boundaries[j];
       const SrbdState& b = boundaries[j + 1];
       GaitCycle g;

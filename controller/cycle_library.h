@@ -28,6 +28,9 @@ struct GaitCycle {
 
 struct CycleLibraryOptions {
   double skip_start_s = 1.0;  ///< boundaries before this are the start transient: never entered
+  /// Cycles starting later are not played (the policies speed up over their episode; slower
+  /// states have more neighbours to switch to). 0: up to the episode's end.
+  double max_play_s = 0;
 };
 
 class CycleLibrary {

@@ -34,6 +34,7 @@ struct DriveParams {
   double goto_no_progress_s = 8.0;      ///< goto: unreachable after this long without progress
   double goto_yaw_weight = 0.3;         ///< goto with a final yaw: cost per rad of yaw error
   double skip_start_s = 1.0;            ///< a walk's start transient: no switch before
+  double max_play_s = 0;                ///< cycles of a policy past this are not played (0: all)
 };
 
 /// The robot's trunk path, sampled at a fixed rate, in a fixed ring (no allocation).

@@ -97,6 +97,7 @@ void Simulator::reset(const Eigen::Isometry3d& base_pose_world, const Eigen::Vec
   push_until_s_ = 0;
   push_force_world_.setZero();
   fallen_ = false;
+  sat_down_ = false;
   tau_.setZero();
   torque_clamped_ = false;
   update_state();
@@ -309,7 +310,19 @@ void Simulator::update_state() {
   }
   // Fallen: trunk touched the ground or its z axis tilted beyond the limit (latched to reset).
   const double tilt = std::acos(std::clamp(base.linear()(2, 2), -1.0, 1.0));
-  if (world_.trunk_contact() || tilt > params_.fall_tilt_rad) fallen_ = true;
+  // A trunk that comes down nearly level while the robot is damped (the controller stopped or
+  // asked for damping) sat down: not a fall.
+  const bool damped = (state_.flags & robot_state_t::FLAG_WATCHDOG) != 0 ||
+                      command_mode_ == joint_command_t::MODE_DAMPING;
+  if (tilt > params_.fall_tilt_rad) {
+    fallen_ = true;
+  } else if (world_.trunk_contact()) {
+    if (damped && tilt < 0.5 * params_.fall_tilt_rad && !fallen_) {
+      sat_down_ = true;
+    } else {
+      fallen_ = true;
+    }
+  }
   const auto set_flag = [&](int32_t flag, bool on) {
     state_.flags = on ? (state_.flags | flag) : (state_.flags & ~flag);
   };

@@ -110,6 +110,8 @@ class Simulator {
   double time_s() const { return world_.time_s(); }
   bool watchdog_tripped() const { return (state_.flags & robot_state_t::FLAG_WATCHDOG) != 0; }
   bool fallen() const { return fallen_; }
+  /// The trunk came down nearly level while damped (a sit-down, not a fall); cleared by reset.
+  bool sat_down() const { return sat_down_; }
 
   const RobotModel& robot() const { return robot_; }
   const SimulatorParams& params() const { return params_; }
@@ -143,6 +145,7 @@ class Simulator {
   double push_until_s_ = 0;
   bool torque_clamped_ = false;
   bool fallen_ = false;
+  bool sat_down_ = false;
 
   // Measurement and link (only used when noise or a delay is configured).
   std::mt19937_64 sensor_rng_, link_rng_;
