@@ -70,7 +70,7 @@ void add_controller_options(po::options_description& o) {
       "goto with a final yaw: cost per rad of yaw error, against heading error")(
       "drive.skip_start_s", po::value<double>()->default_value(1.0),
       "s, a walk's start transient: no cell switch before")(
-      "drive.max_play_s", po::value<double>()->default_value(4.0),
+      "drive.max_play_s", po::value<double>()->default_value(0.0),
       "s, cycles starting later in a policy's episode are not played (0: up to its end)")(
       "faults.max_tilt", po::value<double>()->default_value(0.8), "rad, trunk tilt -> damping")(
       "faults.min_height", po::value<double>()->default_value(0.2), "m, trunk height -> damping");

@@ -1,4 +1,4 @@
-foreach(dir core evolver simulator controller robustness logger viewer tools faults)
+foreach(dir core evolver simulator controller robustness logger viewer tools faults mission)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

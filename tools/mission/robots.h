@@ -28,6 +28,7 @@ class InProcessRobot : public MissionRobot {
   std::string status_text() const override;
   bool reset() override;
   const Controller& controller() const { return ctrl_; }
+  const Simulator& simulator() const { return sim_; }
 
  private:
   Simulator sim_;
