@@ -6,6 +6,7 @@
 #include <evoloco/policy_select_t.hpp>
 #include <evoloco/robot_state_t.hpp>
 
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
@@ -147,6 +148,39 @@ TEST(ControllerProcess, StandsWalksHeadingZeroStopsAndStandsInLockstep) {
   EXPECT_EQ(s.state.rejected_out_of_order + s.state.rejected_stale + s.state.rejected_nonfinite +
                 s.state.rejected_size,
             0);
+  EXPECT_EQ(s.ctrl->stop(), 0);
+  EXPECT_EQ(s.sim->stop(), 0);
+}
+
+TEST(ControllerProcess, GoesToAGoalAndStopsWithinTheToleranceInLockstep) {
+  ASSERT_TRUE(testing::udpm_available());
+  testing::ScratchDir evolved("ctrl-evolve-goto");
+  const std::string archive = evolve_small_archive(evolved);
+  Stack s("lockstep", "goto", archive);
+  ASSERT_TRUE(s.wait_for([&] { return s.status.mode == controller_status_t::MODE_STAND; }, 30s))
+      << s.logs();
+  ASSERT_TRUE(s.wait_for([&] { return s.sim_time() > 1.5; }, 30s));
+  policy_select_t m{};
+  m.command = policy_select_t::COMMAND_GOTO;
+  m.goal_x = 1.5;
+  m.goal_y = 1.0;
+  for (int i = 0; i < 3; ++i) s.bus.publish("POLICY_SELECT", m);
+  ASSERT_TRUE(s.wait_for([&] { return s.status.goal_state == controller_status_t::GOAL_ACTIVE; },
+                         10s))
+      << s.logs();
+  ASSERT_TRUE(s.wait_for(
+      [&] {
+        return s.status.goal_state != controller_status_t::GOAL_ACTIVE &&
+               s.status.mode == controller_status_t::MODE_STAND;
+      },
+      120s))
+      << s.logs();
+  EXPECT_EQ(s.status.goal_state, +controller_status_t::GOAL_REACHED) << s.status.refusal_text;
+  const double d = std::hypot(s.state.base_pos_world[0] - 1.5, s.state.base_pos_world[1] - 1.0);
+  std::printf("goto (1.5, 1.0): stopped %.3f m from the goal\n", d);
+  EXPECT_LE(d, 0.25);
+  EXPECT_NEAR(s.status.goal_distance_m, d, 0.05);
+  EXPECT_FALSE(s.state.flags & robot_state_t::FLAG_FALLEN);
   EXPECT_EQ(s.ctrl->stop(), 0);
   EXPECT_EQ(s.sim->stop(), 0);
 }
