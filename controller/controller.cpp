@@ -138,8 +138,21 @@ bool Controller::refuse(const std::string& why) {
 }
 
 int Controller::start_cell_for(double heading_world_rad) const {
-  // The archive's descriptor, from the robot's yaw; the heading hold corrects after the start.
-  return cell_for_heading(wrap_angle(heading_world_rad - yaw_of(last_base_.rot_world)));
+  const double relative = wrap_angle(heading_world_rad - yaw_of(last_base_.rot_world));
+  if (!cycles_) return cell_for_heading(relative);
+  // The direction each cell walks over its start transient (before the first switch): the
+  // 10 s descriptor of a curving path says little about its first second.
+  int best = -1;
+  double best_d = 1e9;
+  const int e = cycles_->first_entry();
+  for (int c = 0; c < cycles_->num_cells(); ++c) {
+    const auto& cy = cycles_->cycles(c);
+    if (static_cast<int>(cy.size()) <= e) continue;
+    const Eigen::Vector3d d = cy[e].start.p_world - cy[0].start.p_world;
+    const double diff = std::abs(wrap_angle(std::atan2(d.y(), d.x()) - relative));
+    if (diff < best_d) best_d = diff, best = c;
+  }
+  return best >= 0 ? best : cell_for_heading(relative);
 }
 
 bool Controller::request(const policy_select_t& r) {

@@ -124,7 +124,9 @@ TEST(ControllerProcess, StandsWalksHeadingZeroStopsAndStandsInLockstep) {
   s.select(policy_select_t::COMMAND_WALK, 0, /*by_heading=*/true, /*heading=*/0.0);
   ASSERT_TRUE(s.wait_for([&] { return s.status.mode == controller_status_t::MODE_WALK; }, 10s))
       << s.logs();
-  EXPECT_NEAR(s.status.active_cell, 90, 1);  // the cell of heading 0 (+x)
+  // A cell walking about +x (cell 90 is heading 0; the walk starts with the cell whose first
+  // second heads that way, then holds the heading).
+  EXPECT_NEAR(s.status.active_cell, 90, 23);
   const double t0 = s.sim_time();
   ASSERT_TRUE(s.wait_for([&] { return s.sim_time() > t0 + 5.0; }, 60s));
   EXPECT_EQ(s.status.mode, +controller_status_t::MODE_WALK) << s.logs();
