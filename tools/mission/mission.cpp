@@ -294,10 +294,11 @@ std::string svg(const MissionResult& r, const std::string& title) {
     const char* c = colors[k % 8];
     o << "<polyline fill='none' stroke='" << c << "' stroke-width='2' points='";
     const PathPoint* first = nullptr;
+    int n = 0;
     for (const auto& p : r.path) {
       if (p.segment != static_cast<int>(k)) continue;
       if (!first) first = &p;
-      o << X(p.x) << ',' << Y(p.y) << ' ';
+      if (n++ % 5 == 0) o << X(p.x) << ',' << Y(p.y) << ' ';  // 20 Hz is enough to draw
     }
     o << "'/>\n";
     const auto& s = r.segments[k];
