@@ -70,6 +70,10 @@ void add_controller_options(po::options_description& o) {
       "goto with a final yaw: cost per rad of yaw error, against heading error")(
       "drive.skip_start_s", po::value<double>()->default_value(1.0),
       "s, a walk's start transient: no cell switch before")(
+      "drive.speed_cap", po::value<double>()->default_value(0.0),
+      "m/s, heading hold: cycles ending faster cost drive.speed_weight_deg per m/s over it (0: "
+      "no cap)")("drive.speed_weight_deg", po::value<double>()->default_value(57.3),
+                 "deg of heading error one m/s over drive.speed_cap costs")(
       "drive.max_play_s", po::value<double>()->default_value(0.0),
       "s, cycles starting later in a policy's episode are not played (0: up to its end)")(
       "faults.max_tilt", po::value<double>()->default_value(0.8), "rad, trunk tilt -> damping")(
@@ -188,6 +192,8 @@ ControllerParams controller_params(const Config& c, const RobotModel& robot,
   d.goto_yaw_weight = c.get_in_range<double>("drive.goto_yaw_weight", 0.0, 100.0);
   d.skip_start_s = c.get_in_range<double>("drive.skip_start_s", 0.0, 60.0);
   d.max_play_s = c.get_in_range<double>("drive.max_play_s", 0.0, 3600.0);
+  d.speed_cap_mps = c.get_in_range<double>("drive.speed_cap", 0.0, 10.0);
+  d.speed_weight_rad = kDeg * c.get_in_range<double>("drive.speed_weight_deg", 0.0, 1e6);
   p.max_tilt_rad = c.get_in_range<double>("faults.max_tilt", 0.01, 3.2);
   p.min_base_height_m = c.get_in_range<double>("faults.min_height", -10.0, 10.0);
   return p;

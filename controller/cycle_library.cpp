@@ -51,6 +51,7 @@ CycleLibrary::CycleLibrary(const PolicyRunner& runner, const archive_t& archive,
       g.yaw_change_rad = wrap_angle(heading_yaw(b.R_world_body) - yaw);
       const Eigen::Vector3d v = rz(-yaw) * b.v_world;
       g.end_velocity_dir_rad = std::atan2(v.y(), v.x());
+      g.end_speed_mps = std::hypot(v.x(), v.y());
       g.valid = true;
       cell.cycles.push_back(g);
     }

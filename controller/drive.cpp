@@ -58,6 +58,9 @@ CycleChoice choose_cycle(const CycleLibrary& library, const SrbdState& current, 
     double cost = 0.5 * std::abs(wrap_angle(dir - target_dir_rad)) +
                   0.5 * std::abs(wrap_angle(vdir - target_dir_rad)) +
                   p.mismatch_weight_rad * mismatch + penalty;
+    if (p.speed_cap_mps > 0) {
+      cost += p.speed_weight_rad * std::max(0.0, g.end_speed_mps - p.speed_cap_mps);
+    }
     if (std::isfinite(goal_yaw)) {
       cost += p.goto_yaw_weight * std::abs(wrap_angle(yaw_world + g.yaw_change_rad - goal_yaw));
     }
