@@ -170,12 +170,13 @@ bool Controller::request(const policy_select_t& r) {
     case policy_select_t::COMMAND_STAND:
       if (damping) {
         if (last_tilt_rad_ > params_.max_tilt_rad) {
-          return refuse("stand refused: the trunk is tilted " +
-                        std::to_string(static_cast<int>(std::lround(last_tilt_rad_ * 180 / kPi))) +
-                        " deg (faults.max_tilt " +
-                        std::to_string(static_cast<int>(std::lround(params_.max_tilt_rad * 180 / kPi))) +
-                        " deg): the robot lies on its side or back; reset the simulator "
-                        "(evoloco-select --command reset) or right the robot by hand, then stand");
+          return refuse(
+              "stand refused: the trunk is tilted " +
+              std::to_string(static_cast<int>(std::lround(last_tilt_rad_ * 180 / kPi))) +
+              " deg (faults.max_tilt " +
+              std::to_string(static_cast<int>(std::lround(params_.max_tilt_rad * 180 / kPi))) +
+              " deg): the robot lies on its side or back; reset the simulator "
+              "(evoloco-select --command reset) or right the robot by hand, then stand");
         }
         status_.faults = 0;
         status_.fault_text.clear();
@@ -199,13 +200,13 @@ bool Controller::request(const policy_select_t& r) {
       const std::string what = go_to ? "goto" : "walk";
       if (!archive_) return refuse(what + " refused: no archive loaded");
       if (damping) {
-        return refuse(what + " refused: stand first (the controller is " +
-                      (m == controller_status_t::MODE_IDLE ? std::string("idle")
-                                                           : "damping" + (status_.fault_text.empty()
-                                                                              ? std::string()
-                                                                              : " after: " +
-                                                                                    status_.fault_text)) +
-                      ")");
+        return refuse(
+            what + " refused: stand first (the controller is " +
+            (m == controller_status_t::MODE_IDLE
+                 ? std::string("idle")
+                 : "damping" + (status_.fault_text.empty() ? std::string()
+                                                           : " after: " + status_.fault_text)) +
+            ")");
       }
       double heading = 0;
       if (go_to) {
@@ -214,7 +215,8 @@ bool Controller::request(const policy_select_t& r) {
           return refuse("goto refused: the goal is not a finite number");
         }
         if (!cycles_) return refuse("goto refused: needs drive.continuous (gait cycles)");
-        const Eigen::Vector2d d = Eigen::Vector2d(r.goal_x, r.goal_y) - last_base_.pos_world.head<2>();
+        const Eigen::Vector2d d =
+            Eigen::Vector2d(r.goal_x, r.goal_y) - last_base_.pos_world.head<2>();
         heading = std::atan2(d.y(), d.x());
         goal_ = Eigen::Vector2d(r.goal_x, r.goal_y);
         has_goal_yaw_ = r.has_goal_yaw;
@@ -672,9 +674,8 @@ void Controller::stop_tick() {
         finish_goal(controller_status_t::GOAL_REACHED, "");
       } else {
         char text[160];
-        std::snprintf(text, sizeof text,
-                      "goto: stopped %.2f m from the goal (tolerance %.2f m)", dist,
-                      params_.drive.goto_tolerance_m);
+        std::snprintf(text, sizeof text, "goto: stopped %.2f m from the goal (tolerance %.2f m)",
+                      dist, params_.drive.goto_tolerance_m);
         finish_goal(controller_status_t::GOAL_UNREACHABLE, text);
       }
     }
@@ -693,8 +694,8 @@ void Controller::on_cycle_boundary(const robot_state_t&, const MeasuredBase& mea
   const bool from_reference = p.resync == DriveParams::Resync::none;
   if (drive_ == Drive::cell) {
     if (switch_to_cell_ && settled) {
-      const int j = best_entry(*cycles_, *switch_to_cell_, current,
-                               std::numeric_limits<double>::infinity());
+      const int j =
+          best_entry(*cycles_, *switch_to_cell_, current, std::numeric_limits<double>::infinity());
       if (j >= 0) to_cell = *switch_to_cell_, to_cycle = j;
       switch_to_cell_.reset();
     }
@@ -752,9 +753,8 @@ void Controller::restart_cycle(int cell, int cycle, const MeasuredBase& measured
   }
   const double anchor_yaw = wrap_angle(yaw_world - heading_yaw(e.R_world_body));
   const Eigen::Matrix3d Ra = rz(anchor_yaw);
-  const Eigen::Vector3d anchor =
-      Eigen::Vector3d(p_world.x(), p_world.y(), 0) -
-      Ra * Eigen::Vector3d(e.p_world.x(), e.p_world.y(), 0);
+  const Eigen::Vector3d anchor = Eigen::Vector3d(p_world.x(), p_world.y(), 0) -
+                                 Ra * Eigen::Vector3d(e.p_world.x(), e.p_world.y(), 0);
   if (!from_reference && params_.drive.resync == DriveParams::Resync::robot_feet) {
     for (int i = 0; i < e.num_feet; ++i) {
       FootState& f = e.feet[i];

@@ -143,21 +143,21 @@ class Controller {
   // go_to: walk to goal_, then stop.
   enum class Drive { cell, heading, go_to };
   Drive drive_ = Drive::cell;
-  int walk_entry_ = -1;                  // cycle the reference (re)started from
-  std::optional<int> switch_to_cell_;    // walk --cell while walking: at the next boundary
+  int walk_entry_ = -1;                // cycle the reference (re)started from
+  std::optional<int> switch_to_cell_;  // walk --cell while walking: at the next boundary
   double asked_heading_rad_ = 0;
-  double hold_correction_rad_ = 0;       // accumulated heading correction
+  double hold_correction_rad_ = 0;                             // accumulated heading correction
   double last_predicted_dir_rad_ = 0, last_target_rad_ = 1e9;  // the last choice
-  double heading_since_s_ = 0;           // walk time when the asked heading last changed much
-  double walk_time_s_ = 0;               // s since the walk started
+  double heading_since_s_ = 0;  // walk time when the asked heading last changed much
+  double walk_time_s_ = 0;      // s since the walk started
   Eigen::Vector2d goal_ = Eigen::Vector2d::Zero();
   bool has_goal_yaw_ = false;
   double goal_yaw_rad_ = 0;
   double goal_best_m_ = 0, goal_best_at_s_ = 0;  // progress watch
-  bool goal_stopping_ = false;           // the goto asked for the stop
+  bool goal_stopping_ = false;                   // the goto asked for the stop
   PathWindow path_;
   int path_decimation_ = 0;
-  BasePose last_base_;                   // newest measured trunk pose
+  BasePose last_base_;  // newest measured trunk pose
   double last_tilt_rad_ = 0;
   joint_command_t command_{};  // {}: LCM types do not initialise their fields
   srbd_reference_t reference_msg_{};

@@ -181,7 +181,8 @@ ControllerParams controller_params(const Config& c, const RobotModel& robot,
   constexpr double kDeg = 3.14159265358979323846 / 180.0;
   d.hold_window_s = c.get_in_range<double>("drive.hold_window_s", 0.1, 10.0);
   d.hold_gain = c.get_in_range<double>("drive.hold_gain", 0.0, 2.0);
-  d.hold_max_correction_rad = kDeg * c.get_in_range<double>("drive.hold_max_correction_deg", 0.0, 180.0);
+  d.hold_max_correction_rad =
+      kDeg * c.get_in_range<double>("drive.hold_max_correction_deg", 0.0, 180.0);
   d.max_mismatch = c.get_in_range<double>("drive.max_mismatch", 0.0, 1e6);
   d.mismatch_weight_rad = kDeg * c.get_in_range<double>("drive.mismatch_weight_deg", 0.0, 1e6);
   d.switch_penalty_rad = kDeg * c.get_in_range<double>("drive.switch_penalty_deg", 0.0, 180.0);

@@ -13,8 +13,8 @@ Eigen::Matrix3d rz(double yaw) {
 }
 }  // namespace
 
-CycleLibrary::CycleLibrary(const PolicyRunner& runner, const archive_t& archive,
-                           int episode_steps, const CycleLibraryOptions& options) {
+CycleLibrary::CycleLibrary(const PolicyRunner& runner, const archive_t& archive, int episode_steps,
+                           const CycleLibraryOptions& options) {
   const SrbdModel& model = runner.model();
   const double dt = model.parameters().options.dt_s;
   cycle_steps_ = model.gait().cycle_steps;

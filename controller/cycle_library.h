@@ -22,8 +22,9 @@ struct GaitCycle {
   double walk_dir_rad = 0;  ///< direction of the COM displacement, relative to the start yaw
   double distance_m = 0;    ///< horizontal COM displacement over the cycle
   double yaw_change_rad = 0;
-  double end_speed_mps = 0;          ///< horizontal COM speed at its end
-  double end_velocity_dir_rad = 0;  ///< direction of the COM velocity at its end, relative to the start yaw
+  double end_speed_mps = 0;  ///< horizontal COM speed at its end
+  double end_velocity_dir_rad =
+      0;               ///< direction of the COM velocity at its end, relative to the start yaw
   bool valid = false;  ///< the cycle ends upright and finite
 };
 

@@ -30,8 +30,8 @@ bool PathWindow::direction(double window_s, double since_s, double min_m, double
   return false;
 }
 
-int best_entry(const CycleLibrary& library, int cell, const SrbdState& current,
-               double max_mismatch, double* mismatch_out) {
+int best_entry(const CycleLibrary& library, int cell, const SrbdState& current, double max_mismatch,
+               double* mismatch_out) {
   const auto& cycles = library.cycles(cell);
   int best = -1;
   double best_m = max_mismatch;

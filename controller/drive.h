@@ -22,21 +22,21 @@ struct DriveParams {
   /// (robot_feet).
   enum class Resync { none, robot, robot_feet };
   Resync resync = Resync::robot;
-  double hold_window_s = 1.2;           ///< s, window of the measured walked direction
-  double hold_gain = 0.5;               ///< correction += gain * error, per boundary
+  double hold_window_s = 1.2;            ///< s, window of the measured walked direction
+  double hold_gain = 0.5;                ///< correction += gain * error, per boundary
   double hold_max_correction_rad = 0.8;  ///< bound of the accumulated correction
-  double max_mismatch = 0.6;            ///< a cycle whose start differs more is never entered
-  double mismatch_weight_rad = 0.5;     ///< cost of a unit of mismatch, as a heading error
-  double switch_penalty_rad = 0.02;     ///< staying with the cell is preferred by this much
-  double min_cycle_distance_m = 0.03;   ///< cycles walking less have no direction worth holding
-  double goto_stop_radius_m = 0.12;     ///< goto: stop when the trunk is this close
-  double goto_tolerance_m = 0.25;       ///< goto: reached when it stands this close
-  double goto_no_progress_s = 8.0;      ///< goto: unreachable after this long without progress
-  double goto_yaw_weight = 0.3;         ///< goto with a final yaw: cost per rad of yaw error
-  double skip_start_s = 1.0;            ///< a walk's start transient: no switch before
-  double speed_cap_mps = 0;             ///< cycles ending faster cost speed_weight per m/s over it (0: none)
+  double max_mismatch = 0.6;             ///< a cycle whose start differs more is never entered
+  double mismatch_weight_rad = 0.5;      ///< cost of a unit of mismatch, as a heading error
+  double switch_penalty_rad = 0.02;      ///< staying with the cell is preferred by this much
+  double min_cycle_distance_m = 0.03;    ///< cycles walking less have no direction worth holding
+  double goto_stop_radius_m = 0.12;      ///< goto: stop when the trunk is this close
+  double goto_tolerance_m = 0.25;        ///< goto: reached when it stands this close
+  double goto_no_progress_s = 8.0;       ///< goto: unreachable after this long without progress
+  double goto_yaw_weight = 0.3;          ///< goto with a final yaw: cost per rad of yaw error
+  double skip_start_s = 1.0;             ///< a walk's start transient: no switch before
+  double speed_cap_mps = 0;  ///< cycles ending faster cost speed_weight per m/s over it (0: none)
   double speed_weight_rad = 1.0;
-  double max_play_s = 0;                ///< cycles of a policy past this are not played (0: all)
+  double max_play_s = 0;  ///< cycles of a policy past this are not played (0: all)
 };
 
 /// The robot's trunk path, sampled at a fixed rate, in a fixed ring (no allocation).
@@ -74,7 +74,7 @@ CycleChoice choose_cycle(const CycleLibrary& library, const SrbdState& current, 
                          const DriveParams& params);
 
 /// Best-matching entry (cycle index) of `cell` for `current`, -1 when none within max_mismatch.
-int best_entry(const CycleLibrary& library, int cell, const SrbdState& current,
-               double max_mismatch, double* mismatch_out = nullptr);
+int best_entry(const CycleLibrary& library, int cell, const SrbdState& current, double max_mismatch,
+               double* mismatch_out = nullptr);
 
 }  // namespace evoloco

@@ -33,11 +33,11 @@ int main(int argc, char** argv) {
     evoloco::add_bus_options(cfg.options());
     cfg.options().add_options()("command", po::value<std::string>(),
                                 "stand, walk, goto, stop, damp or reset (default: stand, or none "
-                                "with --wait-mode)")(
-        "heading", po::value<double>(), "deg, walk towards this heading (world)")(
+                                "with --wait-mode)")("heading", po::value<double>(),
+                                                     "deg, walk towards this heading (world)")(
         "cell", po::value<int>(), "walk this archive cell")(
-        "x", po::value<double>(), "m, goto: goal x in world")(
-        "y", po::value<double>(), "m, goto: goal y in world")(
+        "x", po::value<double>(), "m, goto: goal x in world")("y", po::value<double>(),
+                                                              "m, goto: goal y in world")(
         "yaw", po::value<double>(), "deg, goto: final yaw in world (optional)")(
         "repeat", po::value<int>()->default_value(3),
         "send this many times, 20 ms apart (UDP multicast may drop one)")(

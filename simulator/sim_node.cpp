@@ -179,7 +179,8 @@ void SimNode::report(const char* when) const {
                static_cast<long long>(skipped_periods_), static_cast<long long>(commands_),
                static_cast<long long>(accepted_), s.rejected_stale, s.rejected_out_of_order,
                s.rejected_nonfinite, s.rejected_size, s.rejected_gains,
-               sim_.watchdog_tripped() ? "tripped" : "ok", sim_.fallen() ? ", FALLEN" : (sim_.sat_down() ? ", sat down in damping" : ""),
+               sim_.watchdog_tripped() ? "tripped" : "ok",
+               sim_.fallen() ? ", FALLEN" : (sim_.sat_down() ? ", sat down in damping" : ""),
                options_.mode == NodeOptions::Mode::kLockstep
                    ? ("; lockstep: " + std::to_string(resends_) + " states re-sent, " +
                       std::to_string(late_answers_) + " late answers ignored")

@@ -15,8 +15,12 @@ namespace evoloco {
 
 namespace {
 constexpr double kPi = 3.14159265358979323846;
-double wrap_deg(double a) { return std::remainder(a, 360.0); }
-double dir_deg(double dx, double dy) { return std::atan2(dy, dx) * 180 / kPi; }
+double wrap_deg(double a) {
+  return std::remainder(a, 360.0);
+}
+double dir_deg(double dx, double dy) {
+  return std::atan2(dy, dx) * 180 / kPi;
+}
 
 double number(const std::string& word, const std::string& step, const char* what) {
   try {
@@ -45,7 +49,8 @@ std::vector<PlanStep> parse_plan(const std::string& plan) {
     PlanStep s;
     s.text = text;
     if (w[0] == "walk") {
-      if (w.size() != 3) throw std::invalid_argument("plan step '" + text + "': walk HEADING_DEG SECONDS");
+      if (w.size() != 3)
+        throw std::invalid_argument("plan step '" + text + "': walk HEADING_DEG SECONDS");
       s.kind = PlanStep::Kind::walk;
       s.heading_deg = number(w[1], text, "heading");
       s.duration_s = number(w[2], text, "duration");
@@ -59,7 +64,8 @@ std::vector<PlanStep> parse_plan(const std::string& plan) {
       s.y = number(w[2], text, "y");
       if (w.size() == 4) s.yaw_deg = number(w[3], text, "yaw");
     } else if (w[0] == "stop") {
-      if (w.size() != 1) throw std::invalid_argument("plan step '" + text + "': stop takes nothing");
+      if (w.size() != 1)
+        throw std::invalid_argument("plan step '" + text + "': stop takes nothing");
       s.kind = PlanStep::Kind::stop;
     } else {
       throw std::invalid_argument("plan step '" + text + "': unknown command '" + w[0] +
@@ -82,8 +88,8 @@ std::optional<double> worst_window_error_deg(const std::vector<PathPoint>& path,
     size_t j = i;
     while (j + 1 < path.size() && path[j].t_s < t + window_s - 1e-9) ++j;
     const double dx = path[j].x - path[i].x, dy = path[j].y - path[i].y;
-    const double e = std::hypot(dx, dy) < 1e-6 ? 180.0
-                                               : std::abs(wrap_deg(dir_deg(dx, dy) - asked_deg));
+    const double e =
+        std::hypot(dx, dy) < 1e-6 ? 180.0 : std::abs(wrap_deg(dir_deg(dx, dy) - asked_deg));
     worst = std::max(worst.value_or(0.0), e);
   }
   return worst;
@@ -200,11 +206,12 @@ MissionResult run_mission(MissionRobot& robot, const std::vector<PlanStep>& plan
       }
     }
     seg.distance_m = std::hypot(p1.x() - p0.x(), p1.y() - p0.y());
-    if (step.kind != PlanStep::Kind::stop && std::hypot(p1.x() - from.x(), p1.y() - from.y()) > 1e-3)
+    if (step.kind != PlanStep::Kind::stop &&
+        std::hypot(p1.x() - from.x(), p1.y() - from.y()) > 1e-3)
       seg.walked_heading_deg = dir_deg(p1.x() - from.x(), p1.y() - from.y());
     if (step.kind == PlanStep::Kind::walk && !down) {
-      seg.worst_window_error_deg = worst_window_error_deg(pts, *seg.asked_heading_deg, o.skip_s,
-                                                          seg.duration_s, o.window_s);
+      seg.worst_window_error_deg =
+          worst_window_error_deg(pts, *seg.asked_heading_deg, o.skip_s, seg.duration_s, o.window_s);
     } else if (step.kind == PlanStep::Kind::go_to && !down) {
       // Windows towards the goal from where each starts, while still 0.5 m away at its end.
       std::optional<double> worst;
@@ -215,7 +222,8 @@ MissionResult run_mission(MissionRobot& robot, const std::vector<PlanStep>& plan
         while (j + 1 < pts.size() && pts[j].t_s < t + o.window_s - 1e-9) ++j;
         if (std::hypot(step.x - pts[j].x, step.y - pts[j].y) < 0.5) break;
         const double want = dir_deg(step.x - pts[i].x, step.y - pts[i].y);
-        const double e = std::abs(wrap_deg(dir_deg(pts[j].x - pts[i].x, pts[j].y - pts[i].y) - want));
+        const double e =
+            std::abs(wrap_deg(dir_deg(pts[j].x - pts[i].x, pts[j].y - pts[i].y) - want));
         worst = std::max(worst.value_or(0.0), e);
       }
       seg.worst_window_error_deg = worst;
@@ -226,8 +234,12 @@ MissionResult run_mission(MissionRobot& robot, const std::vector<PlanStep>& plan
                    "evoloco-mission: [%zu/%zu] %-16s %5.1f s  %5.2f m  asked %7s  walked %7s  "
                    "worst 2 s window %6s%s%s\n",
                    k + 1, plan.size(), step.text.c_str(), seg.duration_s, seg.distance_m,
-                   seg.asked_heading_deg ? (std::to_string(std::lround(*seg.asked_heading_deg)) + " deg").c_str() : "-",
-                   seg.walked_heading_deg ? (std::to_string(std::lround(*seg.walked_heading_deg)) + " deg").c_str() : "-",
+                   seg.asked_heading_deg
+                       ? (std::to_string(std::lround(*seg.asked_heading_deg)) + " deg").c_str()
+                       : "-",
+                   seg.walked_heading_deg
+                       ? (std::to_string(std::lround(*seg.walked_heading_deg)) + " deg").c_str()
+                       : "-",
                    seg.worst_window_error_deg
                        ? (std::to_string(std::lround(*seg.worst_window_error_deg)) + " deg").c_str()
                        : "-",
@@ -268,28 +280,30 @@ std::string svg(const MissionResult& r, const std::string& title) {
     x0 = std::min(x0, p.x), x1 = std::max(x1, p.x), y0 = std::min(y0, p.y), y1 = std::max(y1, p.y);
   }
   for (const auto& g : r.goals) {
-    x0 = std::min(x0, g.x()), x1 = std::max(x1, g.x()), y0 = std::min(y0, g.y()), y1 = std::max(y1, g.y());
+    x0 = std::min(x0, g.x()), x1 = std::max(x1, g.x()), y0 = std::min(y0, g.y()),
+    y1 = std::max(y1, g.y());
   }
   const double pad = 0.5, span = std::max({x1 - x0, y1 - y0, 1.0}) + 2 * pad;
   const double size = 640, scale = (size - 80) / span;
   const auto X = [&](double x) { return 40 + (x - x0 + pad) * scale; };
   const auto Y = [&](double y) { return 60 + (y1 + pad - y) * scale; };
-  static const char* colors[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e",
-                                 "#8c564b", "#e377c2", "#17becf"};
+  static const char* colors[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd",
+                                 "#ff7f0e", "#8c564b", "#e377c2", "#17becf"};
   std::ostringstream o;
   o.setf(std::ios::fixed);
   o.precision(1);
   o << "<svg xmlns='http://www.w3.org/2000/svg' width='" << size << "' height='"
     << size + 20 + 14.0 * static_cast<double>(r.segments.size())
-    << "' font-family='sans-serif' font-size='12'>\n<rect width='100%' height='100%' fill='white'/>\n"
+    << "' font-family='sans-serif' font-size='12'>\n<rect width='100%' height='100%' "
+       "fill='white'/>\n"
     << "<text x='10' y='20' font-size='14'>" << title << "</text>\n";
   // 1 m grid
   for (double g = std::floor(x0 - pad); g <= x1 + pad; g += 1)
-    o << "<line x1='" << X(g) << "' y1='" << Y(y0 - pad) << "' x2='" << X(g) << "' y2='" << Y(y1 + pad)
-      << "' stroke='#eee'/>\n";
+    o << "<line x1='" << X(g) << "' y1='" << Y(y0 - pad) << "' x2='" << X(g) << "' y2='"
+      << Y(y1 + pad) << "' stroke='#eee'/>\n";
   for (double g = std::floor(y0 - pad); g <= y1 + pad; g += 1)
-    o << "<line x1='" << X(x0 - pad) << "' y1='" << Y(g) << "' x2='" << X(x1 + pad) << "' y2='" << Y(g)
-      << "' stroke='#eee'/>\n";
+    o << "<line x1='" << X(x0 - pad) << "' y1='" << Y(g) << "' x2='" << X(x1 + pad) << "' y2='"
+      << Y(g) << "' stroke='#eee'/>\n";
   for (size_t k = 0; k < r.segments.size(); ++k) {
     const char* c = colors[k % 8];
     o << "<polyline fill='none' stroke='" << c << "' stroke-width='2' points='";
@@ -308,8 +322,8 @@ std::string svg(const MissionResult& r, const std::string& title) {
         << X(first->x + L * std::cos(a)) << "' y2='" << Y(first->y + L * std::sin(a))
         << "' stroke='" << c << "' stroke-dasharray='4 3' stroke-width='1.5'/>\n";
     }
-    o << "<text x='10' y='" << size + 14.0 * static_cast<double>(k + 1) << "' fill='" << c
-      << "'>" << s.command << (s.fell ? " (fell)" : "") << "</text>\n";
+    o << "<text x='10' y='" << size + 14.0 * static_cast<double>(k + 1) << "' fill='" << c << "'>"
+      << s.command << (s.fell ? " (fell)" : "") << "</text>\n";
   }
   for (const auto& g : r.goals)
     o << "<circle cx='" << X(g.x()) << "' cy='" << Y(g.y()) << "' r='" << 0.25 * scale
@@ -356,7 +370,8 @@ void write_mission(const std::string& dir, const MissionResult& r, const std::st
   {
     std::ofstream csv(fs::path(dir) / "path.csv");
     csv << "segment,t_s,x,y\n";
-    for (const auto& p : r.path) csv << p.segment << ',' << p.t_s << ',' << p.x << ',' << p.y << '\n';
+    for (const auto& p : r.path)
+      csv << p.segment << ',' << p.t_s << ',' << p.x << ',' << p.y << '\n';
   }
 }
 

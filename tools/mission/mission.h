@@ -17,9 +17,9 @@ namespace evoloco {
 struct PlanStep {
   enum class Kind { walk, go_to, stop };
   Kind kind = Kind::stop;
-  double heading_deg = 0;  // walk
-  double duration_s = 0;   // walk
-  double x = 0, y = 0;     // goto, m world
+  double heading_deg = 0;         // walk
+  double duration_s = 0;          // walk
+  double x = 0, y = 0;            // goto, m world
   std::optional<double> yaw_deg;  // goto: final yaw
   std::string text;               // as written, normalised
 };
@@ -37,9 +37,9 @@ class MissionRobot {
   virtual bool advance(double dt_s) = 0;
   virtual double time_s() const = 0;
   virtual Eigen::Vector3d trunk_world() const = 0;
-  virtual int8_t mode() const = 0;       ///< controller_status_t::MODE_*
-  virtual int8_t goal_state() const = 0; ///< controller_status_t::GOAL_*
-  virtual bool fallen() const = 0;       ///< the robot fell (not a damped sit-down)
+  virtual int8_t mode() const = 0;              ///< controller_status_t::MODE_*
+  virtual int8_t goal_state() const = 0;        ///< controller_status_t::GOAL_*
+  virtual bool fallen() const = 0;              ///< the robot fell (not a damped sit-down)
   virtual std::string status_text() const = 0;  ///< fault or refusal text
   /// Back to the nominal stance (simulator reset); false when this robot cannot.
   virtual bool reset() = 0;
@@ -68,12 +68,12 @@ struct MissionResult {
 };
 
 struct MissionOptions {
-  double window_s = 2.0;        ///< heading windows
-  double skip_s = 1.0;          ///< first part of a walk not judged
+  double window_s = 2.0;         ///< heading windows
+  double skip_s = 1.0;           ///< first part of a walk not judged
   double goto_timeout_s = 90.0;  ///< a goto segment ends after this at the latest
-  bool reset_on_fall = false;   ///< reset, stand and go on with the next segment
-  double sample_s = 0.01;       ///< path sampling
-  bool progress = true;         ///< a line per segment on stderr
+  bool reset_on_fall = false;    ///< reset, stand and go on with the next segment
+  double sample_s = 0.01;        ///< path sampling
+  bool progress = true;          ///< a line per segment on stderr
 };
 
 /// Stands the robot up, runs the plan, stops at the end.

@@ -20,7 +20,9 @@ InProcessRobot::InProcessRobot(const RobotModel& robot, const SimulatorParams& s
   ctrl_.set_archive(archive);
 }
 
-void InProcessRobot::request(const policy_select_t& r) { ctrl_.request(r); }
+void InProcessRobot::request(const policy_select_t& r) {
+  ctrl_.request(r);
+}
 
 bool InProcessRobot::advance(double dt_s) {
   const long long n = std::max(1LL, std::llround(dt_s / dt_s_));
@@ -49,12 +51,13 @@ bool InProcessRobot::reset() {
 }
 
 LiveRobot::LiveRobot(LcmBus& bus, double wait_s) : bus_(bus) {
-  subs_.push_back(bus_.subscribe<robot_state_t>("ROBOT_STATE", [this](const robot_state_t& m, int64_t) {
-    if (have_state_ && m.seq < state_.seq && m.seq > state_.seq - 100) return;  // late
-    state_ = m;
-    have_state_ = true;
-    time_s_ = m.utime * 1e-6;
-  }));
+  subs_.push_back(
+      bus_.subscribe<robot_state_t>("ROBOT_STATE", [this](const robot_state_t& m, int64_t) {
+        if (have_state_ && m.seq < state_.seq && m.seq > state_.seq - 100) return;  // late
+        state_ = m;
+        have_state_ = true;
+        time_s_ = m.utime * 1e-6;
+      }));
   subs_.push_back(bus_.subscribe<controller_status_t>(
       "CONTROLLER_STATUS", [this](const controller_status_t& m, int64_t) {
         status_ = m;
@@ -64,8 +67,9 @@ LiveRobot::LiveRobot(LcmBus& bus, double wait_s) : bus_(bus) {
   while ((!have_state_ || !have_status_) && std::chrono::steady_clock::now() < until)
     bus_.handle_timeout_ms(50);
   if (!have_state_ || !have_status_) {
-    throw std::runtime_error(std::string("no ") + (have_state_ ? "CONTROLLER_STATUS" : "ROBOT_STATE") +
-                             " within " + std::to_string(wait_s) + " s: is the stack running?");
+    throw std::runtime_error(std::string("no ") +
+                             (have_state_ ? "CONTROLLER_STATUS" : "ROBOT_STATE") + " within " +
+                             std::to_string(wait_s) + " s: is the stack running?");
   }
 }
 
@@ -80,7 +84,8 @@ void LiveRobot::request(const policy_select_t& r) {
 }
 
 bool LiveRobot::pump(double wall_timeout_s) {
-  const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(wall_timeout_s);
+  const auto until =
+      std::chrono::steady_clock::now() + std::chrono::duration<double>(wall_timeout_s);
   do {
     bus_.handle_timeout_ms(5);
   } while (std::chrono::steady_clock::now() < until);
@@ -107,7 +112,8 @@ Eigen::Vector3d LiveRobot::trunk_world() const {
 
 std::string LiveRobot::status_text() const {
   if (!status_.refusal_text.empty()) return status_.refusal_text;
-  return fallen() ? "the robot fell" + (status_.fault_text.empty() ? "" : " (" + status_.fault_text + ")")
+  return fallen() ? "the robot fell" +
+                        (status_.fault_text.empty() ? "" : " (" + status_.fault_text + ")")
                   : status_.fault_text;
 }
 

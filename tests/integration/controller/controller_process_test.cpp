@@ -167,8 +167,8 @@ TEST(ControllerProcess, GoesToAGoalAndStopsWithinTheToleranceInLockstep) {
   m.goal_x = 1.5;
   m.goal_y = 1.0;
   for (int i = 0; i < 3; ++i) s.bus.publish("POLICY_SELECT", m);
-  ASSERT_TRUE(s.wait_for([&] { return s.status.goal_state == controller_status_t::GOAL_ACTIVE; },
-                         10s))
+  ASSERT_TRUE(
+      s.wait_for([&] { return s.status.goal_state == controller_status_t::GOAL_ACTIVE; }, 10s))
       << s.logs();
   ASSERT_TRUE(s.wait_for(
       [&] {

@@ -23,9 +23,8 @@ const archive_t& evolved_archive() {
     const auto out = dir.path() / "evolved";
     testing::Subprocess evolver(
         {testing::bin_path("evoloco-evolver").string(), "--config",
-         testing::source_path("config/evolver/trot.ini").string(), "--seed", "1",
-         "--budget-evals", "40000", "--threads", "2", "--out", out.string(), "--no-lcm",
-         "--quiet"},
+         testing::source_path("config/evolver/trot.ini").string(), "--seed", "1", "--budget-evals",
+         "40000", "--threads", "2", "--out", out.string(), "--no-lcm", "--quiet"},
         dir.path() / "evolver.log");
     EXPECT_EQ(evolver.wait_for(300s).value_or(-1), 0);
     return load_archive(out / "archive.lcmbin");
@@ -93,7 +92,10 @@ TEST(Mission, WorstWindowIsTheWorstTwoSecondsAfterTheFirst) {
   double x = 0, y = 0;
   for (int k = 0; k <= 1000; ++k) {
     const double t = k * 0.01;
-    if (t > 6 && t <= 7) y += 0.005; else x += 0.005;
+    if (t > 6 && t <= 7)
+      y += 0.005;
+    else
+      x += 0.005;
     path.push_back({t, x, y, 0});
   }
   const auto worst = worst_window_error_deg(path, 0, 1.0, 10.0, 2.0);
@@ -111,7 +113,8 @@ TEST(Mission, WalksThirtySecondsPastThePolicysEpisode) {
   const Eigen::Vector3d p0 = r.trunk_world();
   for (int i = 0; i < 3000; ++i) {
     r.advance(0.01);
-    ASSERT_EQ(r.mode(), +controller_status_t::MODE_WALK) << "at " << i * 0.01 << " s: " << r.status_text();
+    ASSERT_EQ(r.mode(), +controller_status_t::MODE_WALK)
+        << "at " << i * 0.01 << " s: " << r.status_text();
   }
   EXPECT_FALSE(r.fallen());
   const Eigen::Vector3d p1 = r.trunk_world();
