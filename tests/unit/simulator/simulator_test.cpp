@@ -340,13 +340,18 @@ TEST(Simulator, TorquesAreClampedToTheUrdfLimits) {
   EXPECT_TRUE(sim.state().flags & robot_state_t::FLAG_TORQUE_CLAMPED);
 }
 
-TEST(Simulator, FallIsFlaggedWhenTheTrunkTouchesTheGround) {
+TEST(Simulator, ADampedSitDownIsNotAFall) {
+  // No command: damping only, the robot sinks until its trunk rests on the ground, level. That
+  // is what happens after every run once the controller stops: a sit-down, not a fall.
   const RobotModel robot = anymal();
   Simulator sim(robot, SimulatorParams{});
-  for (int k = 0; k < 2000; ++k) sim.step();  // no command: damping only, the robot sinks
-  EXPECT_TRUE(sim.fallen());
-  EXPECT_TRUE(sim.state().flags & robot_state_t::FLAG_FALLEN);
+  for (int k = 0; k < 2000; ++k) sim.step();
+  EXPECT_LT(sim.state().base_pos_world[2], 0.25);  // it did come down
+  EXPECT_TRUE(sim.sat_down());
+  EXPECT_FALSE(sim.fallen());
+  EXPECT_FALSE(sim.state().flags & robot_state_t::FLAG_FALLEN);
   sim.reset();
+  EXPECT_FALSE(sim.sat_down());
   EXPECT_FALSE(sim.state().flags & robot_state_t::FLAG_FALLEN);
 }
 
