@@ -317,11 +317,14 @@ void Simulator::update_state() {
   if (tilt > params_.fall_tilt_rad) {
     fallen_ = true;
   } else if (world_.trunk_contact()) {
-    if (damped && tilt < 0.5 * params_.fall_tilt_rad && !fallen_) {
+    // Sitting stays sitting through the next stand-up until the trunk leaves the ground.
+    if ((sat_down_ || damped) && tilt < 0.5 * params_.fall_tilt_rad && !fallen_) {
       sat_down_ = true;
     } else {
       fallen_ = true;
     }
+  } else {
+    sat_down_ = false;
   }
   const auto set_flag = [&](int32_t flag, bool on) {
     state_.flags = on ? (state_.flags | flag) : (state_.flags & ~flag);

@@ -131,6 +131,9 @@ MissionResult run_mission(MissionRobot& robot, const std::vector<PlanStep>& plan
                              (robot.error_text.empty() ? "" : " " + robot.error_text));
   }
   run_until(robot, 0.5, dt, [] { return false; });  // settle in the stance
+  // A robot may latch its fall flag until a reset: only a flag that appears counts (the
+  // controller faults on it, so DAMP says it too).
+  bool latched = robot.fallen();
   bool down = false;
   for (size_t k = 0; k < plan.size(); ++k) {
     const PlanStep& step = plan[k];
@@ -142,7 +145,8 @@ MissionResult run_mission(MissionRobot& robot, const std::vector<PlanStep>& plan
     const auto record = [&] {
       const Eigen::Vector3d p = robot.trunk_world();
       result.path.push_back({robot.time_s() - t0, p.x(), p.y(), static_cast<int>(k)});
-      if (robot.fallen() || robot.mode() == controller_status_t::MODE_DAMP) down = true;
+      if ((robot.fallen() && !latched) || robot.mode() == controller_status_t::MODE_DAMP)
+        down = true;
     };
     record();
     policy_select_t m{};
@@ -254,6 +258,7 @@ MissionResult run_mission(MissionRobot& robot, const std::vector<PlanStep>& plan
         break;
       }
       down = false;
+      latched = robot.fallen();
       run_until(robot, 0.5, dt, [] { return false; });
       if (!stand_up(robot, dt)) {
         std::fprintf(stderr, "evoloco-mission: no stand after the reset (%s): the plan ends here\n",
