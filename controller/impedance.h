@@ -27,12 +27,12 @@ class Impedance {
  public:
   Impedance(const RobotModel& robot, ImpedanceGains gains);
 
-  // Feed-forward torque M(q) qdd_d [+ g(q)], N m.
+  /// Feed-forward torque M(q) qdd_d [+ g(q)], N m.
   void feedforward(const Eigen::VectorXd& q, const Eigen::VectorXd& qdd_d, Eigen::VectorXd& tau_ff);
-  // Whole impedance torque, clamped.
+  /// Whole impedance torque, clamped.
   void torque(const Eigen::VectorXd& q, const Eigen::VectorXd& qd, const Eigen::VectorXd& q_d,
               const Eigen::VectorXd& qd_d, const Eigen::VectorXd& qdd_d, Eigen::VectorXd& tau);
-  // Leg mass matrix blocks assembled into a block-diagonal joint-space matrix.
+  /// Leg mass matrix blocks assembled into a block-diagonal joint-space matrix.
   void mass_matrix(const Eigen::VectorXd& q, Eigen::MatrixXd& M);
   double clamp(int joint, double tau) const;
 

@@ -9,15 +9,15 @@
 
 namespace evoloco {
 
-// The result record of an evaluation: the core's EpisodeOutcome (core/srbd/episode.h), the
-// same type the scalar episode returns.
+/// The result record of an evaluation: the core's EpisodeOutcome (core/srbd/episode.h), the
+/// same type the scalar episode returns.
 using Evaluation = EpisodeOutcome;
 
 class BatchEvaluator {
  public:
   virtual ~BatchEvaluator() = default;
   virtual int num_params() const = 0;
-  // genomes: out.size() vectors of num_params() values, back to back.
+  /// genomes: out.size() vectors of num_params() values, back to back.
   virtual void evaluate(std::span<const float> genomes, std::span<Evaluation> out) = 0;
 };
 

@@ -9,7 +9,7 @@
 
 namespace evoloco {
 
-// Throws std::invalid_argument naming the kind when it is unknown. world must outlive it.
+/// Throws std::invalid_argument naming the kind when it is unknown. world must outlive it.
 std::unique_ptr<BatchEvaluator> make_evaluator(const std::string& kind, const SrbdWorld& world,
                                                int num_cells, int threads);
 

@@ -13,13 +13,13 @@ class WorkerPool;  // evolver/worker_pool.h
 
 class ScalarEvaluator : public BatchEvaluator {
  public:
-  // world must outlive the evaluator.
+  /// world must outlive the evaluator.
   ScalarEvaluator(const SrbdWorld& world, int num_cells, int threads);
   ~ScalarEvaluator() override;
   int num_params() const override { return world_.runner().shape().num_params(); }
-  // One caller at a time (the pool is not reentrant).
+  /// One caller at a time (the pool is not reentrant).
   void evaluate(std::span<const float> genomes, std::span<Evaluation> out) override;
-  // One genome's episode or ensemble (also what each thread runs).
+  /// One genome's episode or ensemble (also what each thread runs).
   Evaluation evaluate_one(std::span<const float> params) const;
 
  private:

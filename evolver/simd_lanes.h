@@ -79,7 +79,7 @@ inline VF vsqrt(VF x) {
 #endif
 }
 
-// Bit l set when lane l of the mask is set.
+/// Bit l set when lane l of the mask is set.
 inline uint32_t lane_bits(VI m) {
 #if defined(__AVX512F__)
   const __m512i v = reinterpret_cast<__m512i>(m);
@@ -95,8 +95,8 @@ inline uint32_t lane_bits(VI m) {
 #endif
 }
 
-// tanh: Eigen's generic_fast_tanh_float (odd 13/even 6 rational, clamped where it reaches 1,
-// tanh(x) = x for |x| < 4e-4).
+/// tanh: Eigen's generic_fast_tanh_float (odd 13/even 6 rational, clamped where it reaches 1,
+/// tanh(x) = x for |x| < 4e-4).
 inline VF vtanh(VF a) {
   const VF x = vmax(vmin(a, splat(7.99881172180175781f)), splat(-7.99881172180175781f));
   const VF x2 = x * x;
@@ -113,8 +113,8 @@ inline VF vtanh(VF a) {
   return select(vabs(a) < 0.0004f, a, p / q);
 }
 
-// atan2(y, x) in (-pi, pi]; atan2(0, 0) = 0. Reduces to t = min/max in [0, 1], then (t > tan
-// pi/8) to (t - 1)/(t + 1) + pi/4 in one division, then Cephes atanf's polynomial.
+/// atan2(y, x) in (-pi, pi]; atan2(0, 0) = 0. Reduces to t = min/max in [0, 1], then (t > tan
+/// pi/8) to (t - 1)/(t + 1) + pi/4 in one division, then Cephes atanf's polynomial.
 inline VF vatan2(VF y, VF x) {
   const VF ax = vabs(x), ay = vabs(y);
   const VF mn = vmin(ax, ay), mx = vmax(ax, ay);
@@ -139,13 +139,13 @@ inline VF vatan2(VF y, VF x) {
   return r;
 }
 
-// asin(x) for x in [-1, 1].
+/// asin(x) for x in [-1, 1].
 inline VF vasin(VF x) {
   return vatan2(x, vsqrt(vmax((1.0f - x) * (1.0f + x), VF{})));
 }
 
-// The mixing of noise_hash (core/srbd/perturbation.h) on lanes: h = key ^ step C1 ^ input C2
-// given, the rest here, bit for bit the scalar one.
+/// The mixing of noise_hash (core/srbd/perturbation.h) on lanes: h = key ^ step C1 ^ input C2
+/// given, the rest here, bit for bit the scalar one.
 inline VU noise_hash(VU h) {
   h ^= h >> 16;
   h *= 0x7FEB352Du;
@@ -154,7 +154,7 @@ inline VU noise_hash(VU h) {
   h ^= h >> 16;
   return h;
 }
-// noise_unit: sqrt(3) (2u - 1), u = (h >> 8) 2^-24 (exact in float).
+/// noise_unit: sqrt(3) (2u - 1), u = (h >> 8) 2^-24 (exact in float).
 inline VF noise_unit(VU h) {
   const VI top = reinterpret_cast<VI>(h >> 8);
   return 1.7320508075688772f * (2.0f * (to_float(top) * 0x1.0p-24f) - 1.0f);

@@ -20,7 +20,7 @@ class WorkerPool {
   WorkerPool& operator=(const WorkerPool&) = delete;
 
   int workers() const { return static_cast<int>(threads_.size()); }
-  // Not reentrant; one caller at a time. job must not throw.
+  /// Not reentrant; one caller at a time. job must not throw.
   void run(const std::function<void(int)>& job);
 
  private:

@@ -55,8 +55,8 @@ struct WorldParams {
   double max_correcting_vel = 1.0;  // m/s, cap on contact correction velocity
   int max_contacts_per_pair = 4;    // contact points per geom pair
   bool joint_limits = true;         // hinge stops at the URDF limits
-  // A payload fixed to the trunk that only the simulator knows about (model error): a solid
-  // 0.2 x 0.2 x 0.1 m box of this mass whose centre is at payload_offset_trunk (trunk frame).
+  /// A payload fixed to the trunk that only the simulator knows about (model error): a solid
+  /// 0.2 x 0.2 x 0.1 m box of this mass whose centre is at payload_offset_trunk (trunk frame).
   double payload_mass_kg = 0;
   Eigen::Vector3d payload_offset_trunk = Eigen::Vector3d::Zero();  // m
 };
@@ -68,16 +68,16 @@ class OdeWorld {
   OdeWorld(const OdeWorld&) = delete;
   OdeWorld& operator=(const OdeWorld&) = delete;
 
-  // Places the robot with its trunk frame at base_pose_world and joints at q (rad, robot order),
-  // all velocities zero; clears forces. The clock keeps running (time_s() is monotonic).
+  /// Places the robot with its trunk frame at base_pose_world and joints at q (rad, robot order),
+  /// all velocities zero; clears forces. The clock keeps running (time_s() is monotonic).
   void reset(const Eigen::Isometry3d& base_pose_world, const Eigen::VectorXd& q);
 
-  // Joint torques (N m, robot order) for the following steps, and an external force (N, world)
-  // at the trunk COM for the next step only.
+  /// Joint torques (N m, robot order) for the following steps, and an external force (N, world)
+  /// at the trunk COM for the next step only.
   void set_joint_torques(const Eigen::VectorXd& tau);
   void add_base_force_world(const Eigen::Vector3d& force_world);
 
-  // One physics step of dt: collisions, joint torques, integration, contact forces.
+  /// One physics step of dt: collisions, joint torques, integration, contact forces.
   void step();
 
   double time_s() const { return time_s_; }
@@ -97,11 +97,11 @@ class OdeWorld {
   Eigen::Vector3d base_com_world() const;               // m, trunk body COM
   Eigen::Vector3d foot_position_world(int foot) const;  // m, foot sphere centre
   Eigen::Vector3d foot_velocity_world(int foot) const;  // m/s, foot sphere centre
-  // m/s, velocity of the foot's material point at the bottom of its sphere (the contact point on
-  // flat ground): its horizontal part is the sliding speed, zero while the foot rolls or sticks.
+  /// m/s, velocity of the foot's material point at the bottom of its sphere (the contact point on
+  /// flat ground): its horizontal part is the sliding speed, zero while the foot rolls or sticks.
   Eigen::Vector3d foot_contact_point_velocity_world(int foot) const;
 
-  // Contacts of the last step.
+  /// Contacts of the last step.
   bool foot_contact(int foot) const { return feet_[foot].contact; }
   const Eigen::Vector3d& foot_force_world(int foot) const { return feet_[foot].force_world; }
   bool trunk_contact() const { return trunk_contact_; }  // trunk geometry touched the ground
@@ -144,7 +144,7 @@ class OdeWorld {
     bool first = true;  // foot is body 1 of the contact joint
     dJointFeedback fb{};
   };
-  // Per link (URDF link name index), how to get its pose from the joint angles.
+  /// Per link (URDF link name index), how to get its pose from the joint angles.
   struct LinkNode {
     int body = -1;                      // body the link belongs to
     int parent_link = -1;               // -1: trunk
@@ -153,10 +153,10 @@ class OdeWorld {
     Eigen::Vector3d axis;               // joint axis in the joint frame
   };
 
-  // Construction, in this order (ode_world.cpp).
+  /// Construction, in this order (ode_world.cpp).
   struct UrdfTree;
   void create_world();  // world, space, contact group, ground, world parameters
-  // Links below the trunk, parents first: a body per moving joint, fixed links merged.
+  /// Links below the trunk, parents first: a body per moving joint, fixed links merged.
   void build_link_tree(const RobotModel& robot, const std::shared_ptr<const urdf::Link>& trunk,
                        UrdfTree& tree);
   void create_bodies(const UrdfTree& tree);            // mass and inertia of each body
@@ -169,8 +169,8 @@ class OdeWorld {
   Eigen::Isometry3d body_link_pose(int body) const;  // link frame of a body, world
 
   const WorldParams params_;
-  // ODE's default stepping "threading" object is shared by all worlds and asserts when two
-  // worlds step at once: each world gets its own (declared first: it outlives the world).
+  /// ODE's default stepping "threading" object is shared by all worlds and asserts when two
+  /// worlds step at once: each world gets its own (declared first: it outlives the world).
   std::unique_ptr<dxThreadingImplementation, ThreadingDeleter> threading_;
   std::unique_ptr<dxWorld, WorldDeleter> world_;
   std::unique_ptr<dxSpace, SpaceDeleter> space_;

@@ -40,8 +40,8 @@ class SimNode {
  public:
   SimNode(Simulator& sim, LcmBus& bus, const NodeOptions& options);
 
-  // Runs until the duration ends, stop becomes non-zero, or a lockstep timeout. Returns the exit
-  // status: 0 ok, 3 lockstep timeout.
+  /// Runs until the duration ends, stop becomes non-zero, or a lockstep timeout. Returns the exit
+  /// status: 0 ok, 3 lockstep timeout.
   int run(const volatile std::sig_atomic_t& stop);
 
  private:
@@ -72,7 +72,7 @@ class SimNode {
   int64_t published_ = 0;
   int64_t late_answers_ = 0;  // lockstep: commands answering another state than the awaited one
   int64_t resends_ = 0;       // lockstep: the awaited state published again
-  // Real-time figures.
+  /// Real-time figures.
   int64_t start_wall_ns_ = 0;
   double start_sim_s_ = 0;
   int64_t late_steps_ = 0;

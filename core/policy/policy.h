@@ -33,8 +33,8 @@ struct PolicyShape {
   bool operator==(const PolicyShape&) const = default;
 };
 
-// Evaluates the network for one input; params.size() must be shape.num_params().
-// Allocation-free. Parameters are float (as stored in archives), arithmetic is double.
+/// Evaluates the network for one input; params.size() must be shape.num_params().
+/// Allocation-free. Parameters are float (as stored in archives), arithmetic is double.
 void policy_forward(const PolicyShape& shape, std::span<const float> params,
                     std::span<const double> input, std::span<double> output);
 

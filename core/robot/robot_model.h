@@ -37,7 +37,7 @@ struct LegInfo {
   std::vector<int> joints;  // robot joint indices of the chain's moving joints, in order
 };
 
-// Whole-body figures for the single rigid body model, at a given stance.
+/// Whole-body figures for the single rigid body model, at a given stance.
 struct SrbdParameters {
   double mass = 0;                         // kg, total
   Eigen::Vector3d com_body;                // m, whole-body COM relative to the trunk origin, body
@@ -48,9 +48,9 @@ struct SrbdParameters {
 
 class RobotModel {
  public:
-  // Loads a robot description INI (keys robot.urdf, robot.trunk, robot.feet, robot.nominal_q).
+  /// Loads a robot description INI (keys robot.urdf, robot.trunk, robot.feet, robot.nominal_q).
   static RobotModel load(const std::filesystem::path& robot_ini);
-  // Builds from a URDF file, the trunk link, the foot links in leg order and the nominal stance.
+  /// Builds from a URDF file, the trunk link, the foot links in leg order and the nominal stance.
   static RobotModel from_urdf_file(const std::filesystem::path& urdf, const std::string& trunk,
                                    const std::vector<std::string>& feet,
                                    const std::vector<double>& nominal_q);
@@ -70,16 +70,16 @@ class RobotModel {
   const std::vector<LegInfo>& legs() const { return legs_; }
   std::vector<std::string> joint_names() const;
   std::vector<std::string> foot_names() const;
-  // Robot joint index of a URDF joint name; throws RobotModelError naming it when unknown.
+  /// Robot joint index of a URDF joint name; throws RobotModelError naming it when unknown.
   int joint_index(const std::string& joint_name) const;
 
   const Eigen::VectorXd& nominal_q() const { return nominal_q_; }
   double trunk_mass() const { return trunk_mass_; }
 
-  // Foot centre of each leg relative to the trunk origin, body frame, at joint positions q.
+  /// Foot centre of each leg relative to the trunk origin, body frame, at joint positions q.
   std::vector<Eigen::Vector3d> foot_positions_body(const Eigen::VectorXd& q) const;
 
-  // Total mass, COM, composite inertia about the COM and contact points at joint positions q.
+  /// Total mass, COM, composite inertia about the COM and contact points at joint positions q.
   SrbdParameters srbd_parameters(const Eigen::VectorXd& q) const;
   SrbdParameters srbd_parameters() const { return srbd_parameters(nominal_q_); }
 

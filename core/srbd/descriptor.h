@@ -6,10 +6,10 @@
 // behind), wrapped to [-pi, pi].
 namespace evoloco {
 
-// Wraps an angle to [-pi, pi).
+/// Wraps an angle to [-pi, pi).
 double wrap_angle(double a);
 int heading_cell(double heading_rad, int num_cells);
-// Centre of a cell's heading bin.
+/// Centre of a cell's heading bin.
 double cell_center_heading(int cell, int num_cells);
 double desired_yaw(double x, double y);
 

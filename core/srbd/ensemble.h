@@ -12,10 +12,10 @@ namespace evoloco {
 
 class SrbdWorld;
 
-// Episode k of an ensemble: d drawn by draw_perturbation. A nominal d is run_episode.
-// The policy (runner, on the nominal model: its force baseline and friction are what the
-// controller believes) drives the perturbed model; noise and delay apply to the network's
-// inputs only, the fixed stabilisers of the force mapping see the true state.
+/// Episode k of an ensemble: d drawn by draw_perturbation. A nominal d is run_episode.
+/// The policy (runner, on the nominal model: its force baseline and friction are what the
+/// controller believes) drives the perturbed model; noise and delay apply to the network's
+/// inputs only, the fixed stabilisers of the force mapping see the true state.
 template <class OnStep>
 EpisodeResult run_perturbed_episode(const PolicyRunner& runner, const Perturbation& d,
                                     std::span<const float> params, const EpisodeRules& rules,
@@ -24,24 +24,24 @@ EpisodeResult run_perturbed_episode(const PolicyRunner& runner, const Perturbati
                                     std::span<const float> params, const EpisodeRules& rules,
                                     const FitnessWeights& weights, int num_cells);
 
-// One result from the members (member 0 the nominal episode), docs/evolver.md "Evolution under
-// perturbation": the descriptor (heading, cell, final position and yaw) is the nominal
-// episode's; each perturbed episode is scored along the nominal heading
-// (episode_fitness_along), a non-finite one as an episode that fell at once (-fitness.fall);
-// the fitness is the mean (or the worst) of the members' fitnesses without fall_event, minus
-// fall_event once when any member fell. An invalid nominal episode makes the result invalid.
-// steps is the sum over the members. K = 1 returns member 0 unchanged.
-// With fall = each, every member keeps its own fall_event inside the mean (or worst) instead.
+/// One result from the members (member 0 the nominal episode), docs/evolver.md "Evolution under
+/// perturbation": the descriptor (heading, cell, final position and yaw) is the nominal
+/// episode's; each perturbed episode is scored along the nominal heading
+/// (episode_fitness_along), a non-finite one as an episode that fell at once (-fitness.fall);
+/// the fitness is the mean (or the worst) of the members' fitnesses without fall_event, minus
+/// fall_event once when any member fell. An invalid nominal episode makes the result invalid.
+/// steps is the sum over the members. K = 1 returns member 0 unchanged.
+/// With fall = each, every member keeps its own fall_event inside the mean (or worst) instead.
 EpisodeResult combine_ensemble(std::span<const EpisodeResult> members, const EpisodeRules& rules,
                                const FitnessWeights& weights, EnsembleFitness how,
                                EnsembleFall fall = EnsembleFall::any);
 
-// The whole ensemble of a genome in the world's setup (setup().robust).
+/// The whole ensemble of a genome in the world's setup (setup().robust).
 EpisodeResult run_ensemble(const SrbdWorld& world, std::span<const float> params, int num_cells);
 
-// ----------------------------------------------------------------------------------------
-// The network step of a perturbed episode: inputs, noise, delay, network, forces, the
-// perturbed model's step with the push.
+/// ----------------------------------------------------------------------------------------
+/// The network step of a perturbed episode: inputs, noise, delay, network, forces, the
+/// perturbed model's step with the push.
 class PerturbedStepper {
  public:
   PerturbedStepper(const PolicyRunner& runner, const SrbdModel& truth, const Perturbation& d,

@@ -30,7 +30,7 @@ struct LegGeometry {
   std::array<double, 3> q_lower{}, q_upper{};       // rad, HAA HFE KFE
   std::array<double, 3> torque_max{};               // N m, URDF effort limits
   double knee_sign = 1;  // the knee branch of the nominal stance (+1 or -1)
-  // Derived by finish(): lateral offset and the law-of-cosines constants of the knee.
+  /// Derived by finish(): lateral offset and the law-of-cosines constants of the knee.
   double lateral = 0;
   double knee_a = 0, knee_b = 0, knee_c = 0, thigh2 = 0, shank2 = 0;
   void finish();
@@ -40,30 +40,30 @@ struct LegLimits {
   bool enabled = false;
   int num_legs = 0;
   std::array<LegGeometry, kMaxFeet> legs{};
-  // From the robot's KDL chains; com_body is the whole-body COM rel. the trunk origin (the SRBD
-  // body origin). Throws std::invalid_argument naming the leg and joint when a chain is not an
-  // HAA(x)-HFE(y)-KFE(y) leg with unrotated joint frames.
+  /// From the robot's KDL chains; com_body is the whole-body COM rel. the trunk origin (the SRBD
+  /// body origin). Throws std::invalid_argument naming the leg and joint when a chain is not an
+  /// HAA(x)-HFE(y)-KFE(y) leg with unrotated joint frames.
   static LegLimits from_robot(const RobotModel& robot, const Eigen::Vector3d& com_body);
 };
 
-// The leg's configuration for a foot centre (rel. the COM, body axes).
+/// The leg's configuration for a foot centre (rel. the COM, body axes).
 struct LegSolution {
   bool reachable = false;  // inside the workspace and every joint within its limits
   Eigen::Vector3d q = Eigen::Vector3d::Zero();  // rad, HAA HFE KFE (meaningful when reachable
-                                                // or only the limits are violated)
+                                                /// or only the limits are violated)
   double cos_haa = 1, sin_haa = 0;
   Eigen::Vector2d knee_xz = Eigen::Vector2d::Zero();  // m, KFE origin in the HAA frame (x, z)
 };
 
-// The stance branch: the foot below the HAA axis (in the HAA frame), the nominal knee branch.
+/// The stance branch: the foot below the HAA axis (in the HAA frame), the nominal knee branch.
 LegSolution solve_leg(const LegGeometry& leg, const Eigen::Vector3d& foot_centre_body);
-// Joint torques J^T f (HAA HFE KFE) for a force f_body (body axes) at the contact point
-// contact_body (rel. the COM), at the configuration `sol`.
+/// Joint torques J^T f (HAA HFE KFE) for a force f_body (body axes) at the contact point
+/// contact_body (rel. the COM), at the configuration `sol`.
 Eigen::Vector3d leg_torques(const LegGeometry& leg, const LegSolution& sol,
                             const Eigen::Vector3d& contact_body, const Eigen::Vector3d& f_body);
-// The largest factor in (0, 1] by which f can be multiplied so that |tau_j| <= torque_max_j.
+/// The largest factor in (0, 1] by which f can be multiplied so that |tau_j| <= torque_max_j.
 double torque_scale(const LegGeometry& leg, const Eigen::Vector3d& tau);
-// Foot centre of the model's kinematics at q (rel. the COM, body axes): for checks.
+/// Foot centre of the model's kinematics at q (rel. the COM, body axes): for checks.
 Eigen::Vector3d leg_forward(const LegGeometry& leg, const Eigen::Vector3d& q);
 
 }  // namespace evoloco

@@ -29,8 +29,8 @@ struct Range {
 };
 
 enum class EnsembleFitness { mean, worst };
-// How falls of the ensemble pay fitness.fall_event: once if any member fell (any), or each
-// member its own, in the mean or worst like its other terms (each).
+/// How falls of the ensemble pay fitness.fall_event: once if any member fell (any), or each
+/// member its own, in the mean or worst like its other terms (each).
 enum class EnsembleFall { any, each };
 
 struct RobustOptions {
@@ -38,25 +38,25 @@ struct RobustOptions {
   uint64_t seed = 0;
   EnsembleFitness fitness = EnsembleFitness::mean;
   EnsembleFall fall = EnsembleFall::any;
-  // Start state.
+  /// Start state.
   Range start_speed;     // m/s, horizontal, in a uniform direction
   Range start_yaw_rate;  // rad/s
   Range start_roll;      // rad
   Range start_pitch;     // rad
   Range start_height;    // m, added to the start height
   Range start_phase;     // steps (whole), added to every foot's phase
-  // Push on the body (world frame, at the COM).
+  /// Push on the body (world frame, at the COM).
   Range push_force;      // N
   Range push_direction;  // deg, 0 = +x world
   Range push_time;       // s from the start
   Range push_duration;   // s
-  // Model error (scales, except the COM offset).
+  /// Model error (scales, except the COM offset).
   Range mass{1, 1};
   Range inertia{1, 1};
   Range com_offset;  // m, horizontal, in a uniform direction (body axes)
   Range friction{1, 1};
   Range box{1, 1};
-  // The network's inputs: uniform noise of these standard deviations, a delay.
+  /// The network's inputs: uniform noise of these standard deviations, a delay.
   Range noise_position;  // m: height and foot offsets
   Range noise_velocity;  // m/s
   Range noise_angle;     // rad: roll, pitch, yaw
@@ -65,7 +65,7 @@ struct RobustOptions {
   static constexpr int kMaxDelay = 8;
 };
 
-// One perturbed episode's draw (the nominal episode: the default values).
+/// One perturbed episode's draw (the nominal episode: the default values).
 struct Perturbation {
   bool nominal = true;
   Eigen::Vector3d start_v_world = Eigen::Vector3d::Zero();
@@ -75,7 +75,7 @@ struct Perturbation {
   int push_begin = 0, push_end = 0;                      // steps [begin, end)
   double mass_scale = 1, inertia_scale = 1, friction_scale = 1, box_scale = 1;
   Eigen::Vector3d com_offset_body = Eigen::Vector3d::Zero();
-  // Noise standard deviations per input (0: none) and its key.
+  /// Noise standard deviations per input (0: none) and its key.
   double noise_position = 0, noise_velocity = 0, noise_angle = 0, noise_rate = 0;
   uint32_t noise_key = 0;
   int delay = 0;
@@ -85,22 +85,22 @@ struct Perturbation {
 };
 
 void add_robust_options(po::options_description& options);
-// Reads and checks [robust]; errors name key and value.
+/// Reads and checks [robust]; errors name key and value.
 RobustOptions robust_options(const Config& config);
 
-// The stream seed of a genome: a hash of its parameters' bits and robust.seed.
+/// The stream seed of a genome: a hash of its parameters' bits and robust.seed.
 uint64_t genome_seed(std::span<const float> params, uint64_t robust_seed);
-// Episode k (0: nominal) of the genome whose stream seed is `seed`.
+/// Episode k (0: nominal) of the genome whose stream seed is `seed`.
 Perturbation draw_perturbation(const RobustOptions& o, uint64_t seed, int k, double dt_s);
 
-// The model a perturbed episode runs: mass, inertia, friction, box scaled, the COM offset set.
+/// The model a perturbed episode runs: mass, inertia, friction, box scaled, the COM offset set.
 SrbdModelParameters perturbed_parameters(const SrbdModelParameters& p, const Perturbation& d);
-// The start state of a perturbed episode on `model` (the perturbed one).
+/// The start state of a perturbed episode on `model` (the perturbed one).
 SrbdState perturbed_initial_state(const SrbdModel& model, const Perturbation& d);
 
-// The input noise: a counter-based hash (identical in the batched kernel, in 32-bit lanes) of
-// the episode's key, the step and the input index, mapped to uniform noise of unit standard
-// deviation, sqrt(3) (2u - 1).
+/// The input noise: a counter-based hash (identical in the batched kernel, in 32-bit lanes) of
+/// the episode's key, the step and the input index, mapped to uniform noise of unit standard
+/// deviation, sqrt(3) (2u - 1).
 inline uint32_t noise_hash(uint32_t key, uint32_t step, uint32_t input) {
   uint32_t h = key ^ (step * 0x9E3779B1u) ^ (input * 0x85EBCA77u);
   h ^= h >> 16;
@@ -113,8 +113,8 @@ inline uint32_t noise_hash(uint32_t key, uint32_t step, uint32_t input) {
 inline double noise_unit(uint32_t h) {
   return 1.7320508075688772 * (2.0 * static_cast<double>(h >> 8) * 0x1.0p-24 - 1.0);
 }
-// The noise standard deviation of network input j (layout of PolicyRunner::inputs) for n feet;
-// the phase inputs (the controller's own clock) carry none.
+/// The noise standard deviation of network input j (layout of PolicyRunner::inputs) for n feet;
+/// the phase inputs (the controller's own clock) carry none.
 double input_noise_sd(const Perturbation& d, int input, int num_feet);
 
 }  // namespace evoloco

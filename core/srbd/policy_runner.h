@@ -3,11 +3,11 @@
 // state, turns the network outputs into wanted foot forces and steps the model. The evolver's
 // episodes and the controller's reference both go through this class.
 //
-// Input s (10 + 4 n values, layout and constants in core/srbd/policy_io.h): z - z_start, v_world (3), Euler XYZ (3), omega_body (3), then per
-// foot the offset of the foot from its nominal point in body axes R^T (p_i - p_b) - r_nom_i (3),
-// then per foot the gait phase (phase_i mod T) / T in [0, 1).
-// Outputs o (3 per foot, each in (-1, 1)): normal force f_z = F0 (1 + residual o_z) with the
-// gravity-compensating baseline F0 = m g T / (n (T - T_swing)); tangential forces
+// Input s (10 + 4 n values, layout and constants in core/srbd/policy_io.h): z - z_start, v_world
+// (3), Euler XYZ (3), omega_body (3), then per foot the offset of the foot from its nominal point
+// in body axes R^T (p_i - p_b) - r_nom_i (3), then per foot the gait phase (phase_i mod T) / T in
+// [0, 1). Outputs o (3 per foot, each in (-1, 1)): normal force f_z = F0 (1 + residual o_z) with
+// the gravity-compensating baseline F0 = m g T / (n (T - T_swing)); tangential forces
 // tangential_ratio * mu * f_z * (o_x, o_y) in the heading frame (body yaw about world z),
 // rotated to world. An optional fixed attitude stabiliser (attitude_kp/kd > 0, a choice beyond
 // the paper, see docs/evolver.md) adds to every stance foot the tangential force that makes
@@ -45,12 +45,12 @@ class PolicyRunner {
   const ForceMapping& mapping() const { return mapping_; }
   double baseline_normal_force() const { return f0_; }  // N, per stance foot
 
-  // Fills input[0 .. shape().num_inputs).
+  /// Fills input[0 .. shape().num_inputs).
   void inputs(const SrbdState& s, std::span<double> input) const;
-  // Wanted (not yet projected) world forces from network outputs.
+  /// Wanted (not yet projected) world forces from network outputs.
   void forces_from_outputs(const SrbdState& s, std::span<const double> outputs,
                            FootForces& wanted) const;
-  // One policy step: inputs -> network -> forces -> model.step. `applied` may be null.
+  /// One policy step: inputs -> network -> forces -> model.step. `applied` may be null.
   void step(SrbdState& s, std::span<const float> params, FootForces* applied = nullptr) const;
 
  private:

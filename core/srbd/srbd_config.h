@@ -23,21 +23,21 @@ struct SrbdSetup {
 };
 
 void add_srbd_options(po::options_description& options);
-// Reads and checks the keys; errors name key, value and origin.
+/// Reads and checks the keys; errors name key, value and origin.
 SrbdSetup srbd_setup(const Config& config);
 
-// The setup recorded in an archive's config_text (the evolver's effective INI), parsed with
-// Config::parse_ini_text: keys of other sections are ignored. The robot is robot_file when given
-// (the controller's own robot description, which wins over the text); else the text's
-// robot.description, a relative one resolved against base_dir (default: the project's
-// config/evolver, where the evolver configs live). Errors name the key and `source`. The
-// controller takes this path (Controller::set_archive).
+/// The setup recorded in an archive's config_text (the evolver's effective INI), parsed with
+/// Config::parse_ini_text: keys of other sections are ignored. The robot is robot_file when given
+/// (the controller's own robot description, which wins over the text); else the text's
+/// robot.description, a relative one resolved against base_dir (default: the project's
+/// config/evolver, where the evolver configs live). Errors name the key and `source`. The
+/// controller takes this path (Controller::set_archive).
 SrbdSetup srbd_setup_from_text(const std::string& config_text,
                                const std::filesystem::path& base_dir = {},
                                const std::string& source = "archive configuration",
                                const std::string& robot_file = {});
 
-// Everything one evaluation needs, built from a setup: the model, the policy runner.
+/// Everything one evaluation needs, built from a setup: the model, the policy runner.
 class SrbdWorld {
  public:
   explicit SrbdWorld(const SrbdSetup& setup);

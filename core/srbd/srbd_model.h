@@ -26,15 +26,15 @@ struct SrbdParameters;  // core/robot/robot_model.h
 
 using FootForces = std::array<Eigen::Vector3d, kMaxFeet>;  // N, world frame
 
-// All zero. `std::array<Eigen::Vector3d, N> a{}` is NOT: Eigen's default constructor leaves
-// the coefficients uninitialised.
+/// All zero. `std::array<Eigen::Vector3d, N> a{}` is NOT: Eigen's default constructor leaves
+/// the coefficients uninitialised.
 inline std::array<Eigen::Vector3d, kMaxFeet> zero_per_foot() {
   std::array<Eigen::Vector3d, kMaxFeet> a;
   a.fill(Eigen::Vector3d::Zero());
   return a;
 }
 
-// Choices of the model that are not the robot's geometry (config section [model]).
+/// Choices of the model that are not the robot's geometry (config section [model]).
 struct SrbdOptions {
   double dt_s = 0.01;
   double gravity = kStandardGravity;  // m/s^2, along -z
@@ -45,7 +45,7 @@ struct SrbdOptions {
   Eigen::Vector3d box_half_extent{0.15, 0.10, 0.10};  // m, foot box around nominal, body axes
   bool unload_outside_box = true;      // a stance foot outside its box exerts no force
   double start_height_offset_m = 0.0;  // start the COM this much above the nominal height
-  // model.legs = urdf: SrbdWorld fills SrbdModelParameters::legs from the robot's URDF.
+  /// model.legs = urdf: SrbdWorld fills SrbdModelParameters::legs from the robot's URDF.
   bool legs_from_urdf = false;
 };
 
@@ -56,14 +56,14 @@ struct SrbdModelParameters {
   std::array<Eigen::Vector3d, kMaxFeet> nominal_foot_body = zero_per_foot();  // m, rel. COM, body
   double start_height = 0;  // m, COM height at the nominal stance
   SrbdOptions options;
-  // model.legs = urdf: the legs' reach and torque limits (LegLimits::enabled false: the box only).
+  /// model.legs = urdf: the legs' reach and torque limits (LegLimits::enabled false: the box only).
   LegLimits legs;
-  // Model error of a perturbed episode (core/srbd/perturbation.h): the point the contact forces'
-  // lever arms are taken about lies this far from the state's COM (body axes); 0 nominally.
+  /// Model error of a perturbed episode (core/srbd/perturbation.h): the point the contact forces'
+  /// lever arms are taken about lies this far from the state's COM (body axes); 0 nominally.
   Eigen::Vector3d com_offset_body = Eigen::Vector3d::Zero();
 
-  // From RobotModel::srbd_parameters(): nominal feet = feet_body - com_body, start height =
-  // base_height + com_body.z.
+  /// From RobotModel::srbd_parameters(): nominal feet = feet_body - com_body, start height =
+  /// base_height + com_body.z.
   static SrbdModelParameters from_robot(const SrbdParameters& robot, const SrbdOptions& options);
 };
 
@@ -92,32 +92,32 @@ class SrbdModel {
   const Gait& gait() const { return gait_; }
   int num_feet() const { return p_.num_feet; }
 
-  // At rest at the start height (+ start_height_offset_m), level, feet at their nominal points on
-  // the ground, phases from the gait; every foot's planned foothold is its nominal point.
-  // phase_shift (steps) is added to every foot's initial phase.
+  /// At rest at the start height (+ start_height_offset_m), level, feet at their nominal points on
+  /// the ground, phases from the gait; every foot's planned foothold is its nominal point.
+  /// phase_shift (steps) is added to every foot's initial phase.
   SrbdState initial_state(int phase_shift = 0) const;
 
-  // The force a stance foot can exert for a wanted one: normal (z) clamped to
-  // [normal_force_min, normal_force_max], tangential (x, y) clamped to +-mu * normal.
+  /// The force a stance foot can exert for a wanted one: normal (z) clamped to
+  /// [normal_force_min, normal_force_max], tangential (x, y) clamped to +-mu * normal.
   Eigen::Vector3d project_force(const Eigen::Vector3d& wanted_world) const;
 
-  // Stance foot offset from its box, body axes: R^T (p_i - p_b) - nominal_i.
+  /// Stance foot offset from its box, body axes: R^T (p_i - p_b) - nominal_i.
   Eigen::Vector3d foot_offset_body(const SrbdState& s, int foot) const;
-  // How far (m, Euclidean) a foot offset lies outside the box; 0 inside.
+  /// How far (m, Euclidean) a foot offset lies outside the box; 0 inside.
   double box_excess(const Eigen::Vector3d& offset_body) const;
 
-  // Raibert-like foothold: p_b + R (r_ref + k_foot R^T v_b), z = 0 (flat terrain).
+  /// Raibert-like foothold: p_b + R (r_ref + k_foot R^T v_b), z = 0 (flat terrain).
   Eigen::Vector3d foothold(const SrbdState& s, int foot) const;
 
-  // The force a stance foot exerts for a wanted one: zero outside its box (unload_outside_box)
-  // or beyond its leg's reach (legs enabled), else project_force, then scaled down to the leg's
-  // joint torque limits (legs enabled).
+  /// The force a stance foot exerts for a wanted one: zero outside its box (unload_outside_box)
+  /// or beyond its leg's reach (legs enabled), else project_force, then scaled down to the leg's
+  /// joint torque limits (legs enabled).
   Eigen::Vector3d exert(const SrbdState& s, int foot, const Eigen::Vector3d& wanted_world) const;
 
-  // One step (see docs/evolver.md for the exact order): forces of swing feet are zero, those of
-  // stance feet as exert(); Newton-Euler; semi-implicit Euler; phases advance, lift-offs plan
-  // footholds, touch-downs place feet. `applied` (may be null) receives the forces exerted;
-  // `push_world` (may be null) is an external force on the COM (N, world).
+  /// One step (see docs/evolver.md for the exact order): forces of swing feet are zero, those of
+  /// stance feet as exert(); Newton-Euler; semi-implicit Euler; phases advance, lift-offs plan
+  /// footholds, touch-downs place feet. `applied` (may be null) receives the forces exerted;
+  /// `push_world` (may be null) is an external force on the COM (N, world).
   void step(SrbdState& s, const FootForces& wanted_world, FootForces* applied = nullptr,
             const Eigen::Vector3d* push_world = nullptr) const;
 
@@ -127,11 +127,11 @@ class SrbdModel {
   Eigen::Matrix3d inertia_inv_;
 };
 
-// SO(3) exponential of a rotation vector (Rodrigues).
+/// SO(3) exponential of a rotation vector (Rodrigues).
 Eigen::Matrix3d so3_exp(const Eigen::Vector3d& w);
-// Euler angles XYZ (R = Rx(a) Ry(b) Rz(c)), returns (a, b, c) in rad.
+/// Euler angles XYZ (R = Rx(a) Ry(b) Rz(c)), returns (a, b, c) in rad.
 Eigen::Vector3d euler_xyz(const Eigen::Matrix3d& R);
-// Heading yaw of the body x axis projected on the ground: atan2(R(1,0), R(0,0)).
+/// Heading yaw of the body x axis projected on the ground: atan2(R(1,0), R(0,0)).
 double heading_yaw(const Eigen::Matrix3d& R);
 bool all_finite(const SrbdState& s);
 

@@ -15,15 +15,15 @@ namespace evoloco {
 class RateLoop {
  public:
   explicit RateLoop(double period_s);
-  // Sleeps until the next deadline. Returns the periods skipped because the work overran
-  // (0 when on time).
+  /// Sleeps until the next deadline. Returns the periods skipped because the work overran
+  /// (0 when on time).
   int64_t wait();
-  // Restarts the schedule from now.
+  /// Restarts the schedule from now.
   void reset();
   int64_t period_ns() const { return period_ns_; }
   int64_t overruns() const { return overruns_; }
   int64_t deadline_ns() const { return next_ns_; }
-  // Wake-up lateness of the last wait (ns, >= 0).
+  /// Wake-up lateness of the last wait (ns, >= 0).
   int64_t last_lateness_ns() const { return lateness_ns_; }
 
  private:

@@ -29,7 +29,7 @@ struct ProcessSpec {
 
 const char* to_string(ProcessSpec::OnExit on_exit);
 
-// Exit statuses of the launcher.
+/// Exit statuses of the launcher.
 inline constexpr int kLaunchOk = 0;      // stopped on request or by a clean exit
 inline constexpr int kLaunchFailed = 1;  // a process failed (exit != 0 or killed, restarts spent)
 inline constexpr int kLaunchUsage = 2;   // bad configuration
@@ -50,8 +50,8 @@ class Supervisor {
   Supervisor& operator=(const Supervisor&) = delete;
 
   void add(ProcessSpec spec);
-  // Runs until stop becomes non-zero, the duration ends or an exit ends the run; then stops every
-  // child and returns a kLaunch* status. A summary (one line per process) goes to stderr.
+  /// Runs until stop becomes non-zero, the duration ends or an exit ends the run; then stops every
+  /// child and returns a kLaunch* status. A summary (one line per process) goes to stderr.
   int run(const volatile std::sig_atomic_t& stop);
 
  private:
@@ -70,7 +70,7 @@ class Supervisor {
   bool spawn(Child& c);
   void read_output(Child& c, bool flush);
   void emit(const Child& c, const std::string& line);
-  // Reaps exited children; returns true when the run must end (sets status_).
+  /// Reaps exited children; returns true when the run must end (sets status_).
   bool reap(bool stopping);
   void stop_all();
   void summary() const;

@@ -66,19 +66,19 @@ class RobotChecker {
   using Maker = std::function<joint_command_t()>;
 
   void on_state(const robot_state_t& s);
-  // Handles incoming states for duration_s; with make, sends its command every command period.
-  // until (optional) ends it early when it returns true for a newly received state, whose index
-  // in states_ is returned (-1: the duration ended).
+  /// Handles incoming states for duration_s; with make, sends its command every command period.
+  /// until (optional) ends it early when it returns true for a newly received state, whose index
+  /// in states_ is returned (-1: the duration ended).
   long pump(double duration_s, const Maker& make,
             const std::function<bool(const Received&)>& until = nullptr);
-  // The checker's good command: tau_ff_i = 0.5 + 0.1 i N m (a wrong joint order shows), q_des =
-  // first q +- q_offset, qd_des = 0, kp, kd; answers the newest state.
+  /// The checker's good command: tau_ff_i = 0.5 + 0.1 i N m (a wrong joint order shows), q_des =
+  /// first q +- q_offset, qd_des = 0, kp, kd; answers the newest state.
   joint_command_t good_command();
   void send(const joint_command_t& cmd);
-  // Expected torque of the good command at joint positions/velocities of state s (clamped).
+  /// Expected torque of the good command at joint positions/velocities of state s (clamped).
   double law(int joint, const robot_state_t& s) const;
-  // Worst relative excess of |tau - law| over the tolerance, using the same and previous state
-  // (a robot computes tau from the state before or at its step). <= 0: matches.
+  /// Worst relative excess of |tau - law| over the tolerance, using the same and previous state
+  /// (a robot computes tau from the state before or at its step). <= 0: matches.
   double law_error(const robot_state_t& prev, const robot_state_t& s) const;
   bool dissipative(const robot_state_t& prev, const robot_state_t& s) const;
 
@@ -87,12 +87,12 @@ class RobotChecker {
   std::vector<CheckResult> check_stream();
   std::vector<CheckResult> check_watchdog();
   CheckResult check_rejected_do_not_feed();
-  // 20 ms of commands with tau_ff of joint 0 at its limit + 10 N m: tau_0 must follow the law
-  // clamped to the limit, with FLAG_TORQUE_CLAMPED set while the clamp acts.
+  /// 20 ms of commands with tau_ff of joint 0 at its limit + 10 N m: tau_0 must follow the law
+  /// clamped to the limit, with FLAG_TORQUE_CLAMPED set while the clamp acts.
   CheckResult check_clamp();
-  // Sends one spoiled good command (tau_ff + 3 N m, then spoil) between good ones and checks
-  // that counter rises by one, FLAG_CMD_REJECTED and reject_text show it and it is not applied.
-  // The bytes to send for a spoiled command and the seq they carry (authentication rows).
+  /// Sends one spoiled good command (tau_ff + 3 N m, then spoil) between good ones and checks
+  /// that counter rises by one, FLAG_CMD_REJECTED and reject_text show it and it is not applied.
+  /// The bytes to send for a spoiled command and the seq they carry (authentication rows).
   struct Wire {
     std::vector<uint8_t> bytes;
     int64_t seq;
@@ -101,8 +101,8 @@ class RobotChecker {
   CheckResult check_rejection(const std::string& name, int32_t robot_state_t::*counter,
                               const std::function<void(joint_command_t&)>& spoil,
                               const WireMaker& wire = nullptr);
-  // With a key: unauthenticated, forged, tampered and replayed commands are refused, counted
-  // and never applied.
+  /// With a key: unauthenticated, forged, tampered and replayed commands are refused, counted
+  /// and never applied.
   std::vector<CheckResult> check_authentication();
   CheckResult check_seq_order() const;
 
@@ -120,7 +120,7 @@ class RobotChecker {
   std::vector<Wire> sent_;  // with a key: the newest good commands as sent, for the replay row
 };
 
-// Prints "PASS|FAIL  name  detail" rows and a summary line.
+/// Prints "PASS|FAIL  name  detail" rows and a summary line.
 void print_table(const std::vector<CheckResult>& rows, std::FILE* out);
 bool all_passed(const std::vector<CheckResult>& rows);
 

@@ -17,19 +17,19 @@ struct TrackOptions {
   double stand_s = 0.6;      // s standing (stand-up included) before the walk
   int physics_per_tick = 1;  // simulator steps per controller tick (dt_control / dt_physics)
   int trace_every = 0;       // > 0: record a TraceRow every this many ticks while walking
-  // A push on the trunk at this time into the walk (s; < 0: none), in the heading frame of the
-  // trunk at that moment (x forward, y left, z up), for push_duration_s.
+  /// A push on the trunk at this time into the walk (s; < 0: none), in the heading frame of the
+  /// trunk at that moment (x forward, y left, z up), for push_duration_s.
   double push_at_walk_s = -1;
   Eigen::Vector3d push_force_heading = Eigen::Vector3d::Zero();  // N
   double push_duration_s = 0.1;
 };
 
-// Reference and robot trunk while walking (world; yaw/roll/pitch as Euler ZYX, rad).
+/// Reference and robot trunk while walking (world; yaw/roll/pitch as Euler ZYX, rad).
 struct TraceRow {
   double t_s = 0;
   Eigen::Vector3d ref_pos = Eigen::Vector3d::Zero(), ref_rpy = Eigen::Vector3d::Zero();
   Eigen::Vector3d robot_pos = Eigen::Vector3d::Zero(), robot_rpy = Eigen::Vector3d::Zero();
-  // The controller's measured state minus its SRBD at the latest SRBD step (before feedback).
+  /// The controller's measured state minus its SRBD at the latest SRBD step (before feedback).
   ResyncDifference difference;
 };
 
@@ -38,8 +38,8 @@ struct CellTracking {
   bool fell = false;
   std::string fault;    // why it stopped early, "" when it walked the whole time
   double walked_s = 0;  // s of walking before a fall/fault
-  // m, displacement over the walk of the policy's open-loop SRBD plan (the reference trunk in
-  // open loop; in closed loop the never re-synchronised shadow plan), world.
+  /// m, displacement over the walk of the policy's open-loop SRBD plan (the reference trunk in
+  /// open loop; in closed loop the never re-synchronised shadow plan), world.
   double srbd_x = 0, srbd_y = 0;
   double robot_x = 0, robot_y = 0;  // m, robot trunk displacement over the walk, world
   double position_error_ratio = 0;  // |robot - srbd| / |srbd|
@@ -49,8 +49,8 @@ struct CellTracking {
   std::vector<TraceRow> trace;                    // with TrackOptions::trace_every > 0
 };
 
-// Tracks one cell. `robot` and the parameters are shared; the archive is already loaded.
-// The robot's pose is the simulator's truth (not the published, possibly noisy or late state).
+/// Tracks one cell. `robot` and the parameters are shared; the archive is already loaded.
+/// The robot's pose is the simulator's truth (not the published, possibly noisy or late state).
 CellTracking track_cell(const RobotModel& robot, const SimulatorParams& sim_params,
                         const ControllerParams& ctrl_params, const archive_t& archive, int cell,
                         const TrackOptions& options);
