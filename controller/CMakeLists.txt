@@ -11,4 +11,4 @@ add_executable(evoloco-controller main.cpp)
 target_link_libraries(evoloco-controller PRIVATE controller)
 
 add_executable(evoloco-select select_main.cpp)
-target_link_libraries(evoloco-select PRIVATE core)
+target_link_libraries(evoloco-select PRIVATE controller)
