@@ -572,15 +572,9 @@ void Controller::track(const WbikTargets& targets, const Eigen::Vector3d& base_v
 void Controller::walk_tick(const robot_state_t& s) {
   // Measured in open loop too: the reference records its difference from the plan.
   const MeasuredBase measured = measured_base_of(s, q_meas_, robot_, wbik_);
+  // (measured_base_of always takes the stance feet from the encoders, as drive.resync =
+  // robot_feet needs at a cycle boundary.)
   const SrbdSetup& setup = world_->setup();
-  if (cycles_ && params_.drive.resync == DriveParams::Resync::robot_feet &&
-      !(params_.closed_loop && params_.closed_loop_channels.feet) &&
-      reference_->step_index() + 1 >= cycles_->cycle_steps()) {
-    std::array<Eigen::Vector3d, kMaxWbikLegs> centres;
-    wbik_.foot_positions_world(b, q_meas_, centres);
-    for (int i = 0; i < legs_; ++i)
-      measured.foot_pos_world[i] = centres[i] - Eigen::Vector3d(0, 0, robot_.legs()[i].foot_radius);
-  }
   if (!cycles_ && params_.stop_at_episode_end &&
       reference_->time_s() + 0.5 * params_.dt_s >= setup.rules.steps * setup.model.dt_s) {
     enter(controller_status_t::MODE_STOP);  // the episode is over

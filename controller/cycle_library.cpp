@@ -82,7 +82,13 @@ double CycleLibrary::mismatch(const SrbdState& a, const SrbdState& b) {
     const Eigen::Vector3d v = H * s.v_world;
     const Eigen::Vector3d w = H * (s.R_world_body * s.omega_body);
     const Eigen::Matrix3d tilt = H * s.R_world_body;  // roll/pitch part
-    f << v, 0.2 * w, 2.0 * s.p_world.z(), tilt(0, 2), tilt(1, 2);
+    // Fixed-size segments, not the comma initializer (GCC 12 -Warray-bounds false positive in
+    // Eigen's AVX-512 path for a dynamic block).
+    f.segment<3>(0) = v;
+    f.segment<3>(3) = 0.2 * w;
+    f(6) = 2.0 * s.p_world.z();
+    f(7) = tilt(0, 2);
+    f(8) = tilt(1, 2);
     for (int i = 0; i < s.num_feet; ++i) {
       const Eigen::Vector3d r = H * (s.feet[i].position_world - s.p_world);
       feet[i] = r.head<2>();
