@@ -17,7 +17,7 @@ class BatchStream {
   virtual ~BatchStream() = default;
   /// Queues a batch (out.size() genomes of num_params values, back to back) and returns at
   /// once. genomes and out must stay valid until the wait() that returns this batch, or
-  /// cancel().
+  /// cancel() (the evaluator's destructor cancels: destroy it before the buffers).
   virtual void submit(std::span<const float> genomes, std::span<Evaluation> out) = 0;
   /// Blocks until the oldest batch submitted and not yet waited for is written. Returns the
   /// seconds the evaluator spent on it alone (from its first episode, or the end of the batch

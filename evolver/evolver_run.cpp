@@ -408,10 +408,12 @@ RunCounters EvolverRun::run(const AfterBatch& after_batch, const std::function<b
   std::unique_ptr<SerialBatchStream> serial;
   if (!own_stream) serial = std::make_unique<SerialBatchStream>(eval_);
   BatchStream& stream = own_stream ? *own_stream : *serial;
-  CancelOnExit cancel_on_exit(stream);  // an exception leaves no thread in these buffers
   std::vector<float> genomes[2];
   std::vector<Evaluation> evals[2];
   for (auto& e : evals) e.resize(static_cast<size_t>(count));
+  // After the buffers, so it runs before they are freed: an exception leaves no thread writing
+  // into them.
+  CancelOnExit cancel_on_exit(stream);
   int64_t g = c_.generation;
   // Whether the evaluation budget lets batch h + 1 follow batch h (every batch is B episodes);
   // a wall-time budget or stop() can still end the run after h: the batch queued ahead is then

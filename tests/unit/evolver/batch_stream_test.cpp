@@ -92,10 +92,12 @@ TEST(BatchStream, SerialStreamRunsAnyEvaluator) {
 
 TEST(BatchStream, CancelDropsQueuedBatchesAndTheEvaluatorGoesOn) {
   const SrbdWorld world(config_setup("trot.ini"));
-  BatchedEvaluator ev(world, 180, 2);
-  const int P = ev.num_params();
+  const int P = BatchedEvaluator(world, 180, 1).num_params();
   const auto a = random_genomes(512, P, 0.1f, 3), b = random_genomes(512, P, 0.1f, 4);
   std::vector<Evaluation> out_a(512), out_b(512);
+  // Declared after the buffers it writes: its destructor lets the running lanes finish into
+  // out_a (destroyed before it, they were written after free: a crash under load).
+  BatchedEvaluator ev(world, 180, 2);
   ev.submit(a, out_a);
   ev.submit(b, out_b);
   EXPECT_THROW(ev.evaluate(a, out_a), std::logic_error);  // not while batches are queued
