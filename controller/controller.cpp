@@ -518,34 +518,22 @@ void Controller::start_walk(const robot_state_t& s, int cell) {
   switch_to_cell_.reset();
   goal_best_at_s_ = 0;
   if (cycles_ && !cycles_->cycles(cell).empty()) {
-    MeasuredBase m;
-    m.pos_world = measured.pos_world;
-    m.rot_world = measured.rot_world;
+    // From a stand: the trunk pose and stance feet as measured, at rest.
+    MeasuredBase m = measured_base_of(s, q_meas_, robot_, wbik_);
     m.linvel_world.setZero();
     m.angvel_body.setZero();
-    std::array<Eigen::Vector3d, kMaxWbikLegs> centres;
-    wbik_.foot_positions_world(measured, q_meas_, centres);
-    for (int i = 0; i < legs_; ++i)
-      m.foot_pos_world[i] = centres[i] - Eigen::Vector3d(0, 0, robot_.legs()[i].foot_radius);
     restart_cycle(cell, 0, m, false);
-    ik_base_.pos_world = reference_->sample().base_pos_world;
-    ik_base_.rot_world = reference_->sample().base_rot_world;
-    q_d_ = q_stand_;
-    qd_prev_.setZero();
-    enter(controller_status_t::MODE_WALK);
-    status_.active_cell = cell;
-    reference_msg_.cell = cell;
-    return;
+  } else {
+    const archive_cell_t& c = archive_->cells[cell];
+    reference_->start(
+        c.params, measured.pos_world.x(), measured.pos_world.y(), yaw_of(measured.rot_world),
+        params_.closed_loop ? params_.closed_loop_gain : 0.0, params_.closed_loop_channels);
+    if (params_.closed_loop) {
+      nominal_->start(c.params, measured.pos_world.x(), measured.pos_world.y(),
+                      yaw_of(measured.rot_world), 0.0);
+    }
   }
-  const archive_cell_t& c = archive_->cells[cell];
-  reference_->start(
-      c.params, measured.pos_world.x(), measured.pos_world.y(), yaw_of(measured.rot_world),
-      params_.closed_loop ? params_.closed_loop_gain : 0.0, params_.closed_loop_channels);
-  if (params_.closed_loop) {
-    nominal_->start(c.params, measured.pos_world.x(), measured.pos_world.y(),
-                    yaw_of(measured.rot_world), 0.0);
-  }
-  walk_ticks_ = 0;
+  walk_ticks_ = 0;  // both paths: the closed-loop lag ring refills from this stand
   ik_base_.pos_world = reference_->sample().base_pos_world;
   ik_base_.rot_world = reference_->sample().base_rot_world;
   q_d_ = q_stand_;

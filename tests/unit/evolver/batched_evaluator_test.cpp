@@ -16,24 +16,14 @@
 #include "evolver/evolver_run.h"
 #include "evolver/scalar_evaluator.h"
 #include "evolver/simd_lanes.h"
+#include "tests/support/srbd_fixtures.h"
 #include "tests/support/subprocess.h"
 
 namespace evoloco {
 namespace {
 
-SrbdSetup config_setup(const std::string& name) {
-  std::ifstream in(testing::source_path("config/evolver/" + name));
-  const std::string text{std::istreambuf_iterator<char>(in), {}};
-  return srbd_setup_from_text(text, testing::source_path("config/evolver"));
-}
-
-std::vector<float> random_genomes(int n, int P, float range, uint64_t seed) {
-  std::mt19937_64 rng(seed);
-  std::uniform_real_distribution<float> u(-range, range);
-  std::vector<float> g(static_cast<size_t>(n) * P);
-  for (auto& x : g) x = u(rng);
-  return g;
-}
+using testing::config_setup;
+using testing::random_genomes;
 
 std::vector<float> evolved_elites(const SrbdWorld& world, int64_t evals, uint64_t seed) {
   MapElites me(MapElitesSettings{}, world.runner().shape().num_params());
