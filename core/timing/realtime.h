@@ -13,12 +13,18 @@ struct RealtimeRequest {
   int fifo_priority = 0;     ///< 1..99: SCHED_FIFO at this priority; 0: keep SCHED_OTHER
   bool lock_memory = false;  ///< mlockall(MCL_CURRENT | MCL_FUTURE): no page faults in the loop
   int cpu = -1;              ///< >= 0: pin to this CPU; -1: any CPU
+  /// Also every other thread the process already has. On Linux scheduling and affinity are per
+  /// thread, and libraries start threads of their own: LCM's udpm provider reads the socket on
+  /// a receive thread made at the first subscribe, so a process that subscribed before this call
+  /// would otherwise take every message through a SCHED_OTHER thread on any CPU.
+  bool all_threads = true;
 };
 
 struct RealtimeSetting {
   bool requested = false;
   bool applied = false;
   std::string text;  ///< "SCHED_FIFO 80 applied", "mlockall not applied: Operation not permitted"
+  int threads = 0;   ///< threads it was applied to (SCHED_FIFO and affinity)
 };
 
 struct RealtimeReport {
@@ -29,7 +35,8 @@ struct RealtimeReport {
   bool all_applied() const;
 };
 
-/// Applies the request to the calling process (all threads created afterwards inherit it).
+/// Applies the request to the calling thread and (all_threads) to every other thread of the
+/// process; threads created afterwards inherit it.
 RealtimeReport apply_realtime(const RealtimeRequest& request);
 
 }  // namespace evoloco

@@ -27,6 +27,7 @@ std::string fault_names(int32_t faults) {
 StackProbe::StackProbe(LcmBus& bus, size_t expected_commands) : bus_(bus) {
   ring_seq_.fill(-1);
   f_.latency_us.reserve(expected_commands);
+  f_.bus_latency_us.reserve(expected_commands);
   f_.command_period_us.reserve(expected_commands);
   subs_.push_back(
       bus_.subscribe_raw("ROBOT_STATE", [this](const lcm::ReceiveBuffer& rb) { on_state(rb); }));
@@ -80,6 +81,7 @@ void StackProbe::on_state(const lcm::ReceiveBuffer& rb) {
   const size_t slot = static_cast<size_t>(state_.seq) % kRing;
   ring_seq_[slot] = state_.seq;
   ring_ns_[slot] = now;
+  ring_recv_utime_[slot] = rb.recv_utime;
   ring_answered_[slot] = false;
   if (recording_) {
     ++f_.states;
@@ -119,6 +121,7 @@ void StackProbe::on_command(const lcm::ReceiveBuffer& rb) {
     if (command_.state_seq >= 0 && ring_seq_[slot] == command_.state_seq) {
       if (ring_ns_[slot] >= f_.first_ns) {  // not a state from before the window
         f_.latency_us.push_back((now - ring_ns_[slot]) * 1e-3);
+        f_.bus_latency_us.push_back(static_cast<double>(rb.recv_utime - ring_recv_utime_[slot]));
         if (!ring_answered_[slot]) ++f_.states_answered;
         ring_answered_[slot] = true;
       }

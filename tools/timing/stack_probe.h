@@ -20,7 +20,10 @@
 namespace evoloco {
 
 struct ProbeFigures {
-  std::vector<double> latency_us;         ///< per command answering a state seen in the window
+  std::vector<double> latency_us;  ///< per command answering a state seen in the window
+  /// The same latency from LCM's receive timestamps (ReceiveBuffer::recv_utime, taken when the
+  /// datagram was read off the probe's socket), so the probe's own wake-up does not count.
+  std::vector<double> bus_latency_us;
   std::vector<double> command_period_us;  ///< between consecutive commands
   int64_t states = 0, commands = 0, statuses = 0;
   int64_t states_missing = 0, commands_missing = 0;  ///< gaps in seq
@@ -83,6 +86,7 @@ class StackProbe {
   controller_status_t status_{};
   std::array<int64_t, kRing> ring_seq_{};
   std::array<int64_t, kRing> ring_ns_{};
+  std::array<int64_t, kRing> ring_recv_utime_{};
   std::array<bool, kRing> ring_answered_{};
   bool recording_ = false;
   int64_t states_seen_ = 0;

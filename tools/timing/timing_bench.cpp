@@ -393,6 +393,7 @@ PhaseResult run_phase(const BenchOptions& o, const std::string& name, int load_w
   r.probe = probe.figures();
   if (r.probe.statuses > 0) r.status_overruns = probe.status().overruns;
   r.latency_us = summarize(r.probe.latency_us);
+  r.bus_latency_us = summarize(r.probe.bus_latency_us);
   r.command_period_us = summarize(r.probe.command_period_us);
   r.controller = read_report(files.report);
   if (r.controller.empty())
@@ -437,6 +438,8 @@ std::string results_table(const std::vector<PhaseResult>& phases) {
       [&](const PhaseResult& p) { return triple(p, "compute_us"); });
   row("state-to-command latency over LCM p50 / p99 / max (us)",
       [&](const PhaseResult& p) { return stats(p.latency_us); });
+  row("the same from LCM receive timestamps p50 / p99 / max (us)",
+      [&](const PhaseResult& p) { return stats(p.bus_latency_us); });
   row("command inter-arrival at the bus p50 / p99 / max (us)",
       [&](const PhaseResult& p) { return stats(p.command_period_us); });
   row("states / commands received", [](const PhaseResult& p) {
@@ -538,6 +541,7 @@ std::string results_json(const std::vector<PhaseResult>& phases, const std::stri
     const ProbeFigures& f = p.probe;
     const ordered_json bus = {{"window_s", json_number(f.window_s())},
                               {"latency_us", stats(p.latency_us)},
+                              {"bus_latency_us", stats(p.bus_latency_us)},
                               {"command_period_us", stats(p.command_period_us)},
                               {"states", f.states},
                               {"commands", f.commands},

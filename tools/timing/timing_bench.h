@@ -52,6 +52,7 @@ struct PhaseResult {
   std::map<std::string, std::string> controller;  ///< evoloco-controller --timing.report
   ProbeFigures probe;
   SampleStats latency_us, command_period_us;
+  SampleStats bus_latency_us;  ///< the same from LCM's receive timestamps (probe wake-up excluded)
   std::string simulator_scheduling;  ///< as seen from outside: "SCHED_FIFO 80, CPU 0"
   int controller_exit = -1, simulator_exit = -1;
   double walked_m = 0;  ///< base path length in the window (0 when standing)
