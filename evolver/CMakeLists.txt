@@ -2,7 +2,7 @@
 add_library(evolver STATIC
   map_elites.cpp map_elites_options.cpp scalar_evaluator.cpp batched_evaluator.cpp batch_stream.cpp worker_pool.cpp make_evaluator.cpp
   evolver_run.cpp background_thread.cpp progress_publisher.cpp output_files.cpp evolver_reporter.cpp
-  run_config.cpp evaluator_bench.cpp)
+  run_config.cpp evaluator_bench.cpp kernel_probe.cpp)
 target_include_directories(evolver PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(evolver PUBLIC core nlohmann_json::nlohmann_json)
 # The batched kernel: fused multiply-adds (ISO C++ mode turns contraction off by default). The

@@ -16,7 +16,7 @@
 #include "core/srbd/srbd_config.h"
 #include "evolver/batched_evaluator.h"
 #include "evolver/evaluator_bench.h"
-#include "evolver/evolver_run.h"
+#include "evolver/kernel_probe.h"
 #include "evolver/make_evaluator.h"
 #include "evolver/map_elites_options.h"
 
@@ -47,23 +47,16 @@ int main(int argc, char** argv) {
     const uint64_t seed = cfg.get<uint64_t>("seed");
 
     // Whole-episode policies: elites of a short evolution that run all steps in the scalar
-    // reference.
+    // reference (the evolver's --bench-kernel times the same set: evolver/kernel_probe.h).
     const size_t batch = static_cast<size_t>(mes.batch);
-    MapElites me(mes, P);
-    {
-      const auto ev = make_evaluator("batched", world, num_cells, 2);
-      RunOptions ro;
-      ro.seed = seed;
-      ro.budget_evals = cfg.get_in_range<int64_t>("evolve-evals", 1, int64_t{1} << 40);
-      EvolverRun(me, *ev, ro).run();
-    }
-    const std::vector<float> whole =
-        whole_episode_policies(me, world, num_cells, setup.rules.steps);
+    int coverage = 0;
+    const std::vector<float> whole = bench_whole_episode_policies(
+        world, mes, seed, cfg.get_in_range<int64_t>("evolve-evals", 1, int64_t{1} << 40),
+        &coverage);
     std::printf("evoloco-bench: %s, %d elites after %lld episodes, %zu run all %d steps\n",
-                setup.gait.name.c_str(), me.coverage(),
+                setup.gait.name.c_str(), coverage,
                 static_cast<long long>(cfg.get<int64_t>("evolve-evals")), whole.size() / P,
                 setup.rules.steps);
-    if (whole.empty()) throw std::runtime_error("no elite runs the whole episode; evolve longer");
     const std::vector<float> random = random_policies(seed, n_batched, P, mes.init_lo, mes.init_hi);
     const std::vector<float> whole_b = repeat_policies(whole, P, n_batched);
     const std::vector<float> whole_s = repeat_policies(whole, P, n_scalar);

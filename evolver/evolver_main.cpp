@@ -14,6 +14,7 @@
 #include "core/transport/lcm_bus.h"
 #include "evolver/evolver_reporter.h"
 #include "evolver/evolver_run.h"
+#include "evolver/kernel_probe.h"
 #include "evolver/map_elites_options.h"
 #include "evolver/progress_publisher.h"
 #include "evolver/ranks.h"
@@ -101,6 +102,24 @@ int main(int argc, char** argv) {
     print_run_banner({setup.gait.name, world.model().num_feet(), shape, mes.num_cells, mes.batch,
                       ro.seed, ranks->size(), threads, evaluators.kind, run.resumed()});
 
+    // --bench-kernel N: the kernel timed on the run's evaluator before, N - 2 times during
+    // (spread over --budget-evals, else every 1 M episodes) and after the run.
+    const int bench_kernel = cfg.get_in_range<int>("bench-kernel", 0, 1000);
+    if (bench_kernel == 1) cfg.fail("bench-kernel", "must be 0 (off) or >= 2 (before and after)");
+    std::optional<KernelProbe> probe;
+    if (bench_kernel >= 2) {
+      if (evaluators.kind != "batched") cfg.fail("bench-kernel", "needs --evaluator batched");
+      probe.emplace(world, mes, cfg.get_in_range<int>("bench-kernel-genomes", 1, 10000000));
+      probe->sample(*evaluators.evaluator, run.counters().evaluations);
+      const int64_t every = ro.budget_evals > 0
+                                ? std::max<int64_t>(mes.batch, ro.budget_evals / (bench_kernel - 1))
+                                : 1000000;
+      if (bench_kernel > 2) {
+        run.set_pause(every,
+                      [&] { probe->sample(*evaluators.evaluator, run.counters().evaluations); });
+      }
+    }
+
     RunCounters final_counters;
     try {
       final_counters =
@@ -119,6 +138,10 @@ int main(int argc, char** argv) {
     s.ranks = ranks->size();
     s.comm = ranks->stats();
     s.resumed = run.resumed();
+    if (probe) {
+      probe->sample(*evaluators.evaluator, final_counters.evaluations);
+      s.kernel = probe->json(final_counters);
+    }
     reporter.finish(final_counters, s);
     return 0;
   });

@@ -11,6 +11,8 @@
 #include <stdexcept>
 #include <vector>
 
+#include <sys/resource.h>
+
 #include "core/archive/archive_file.h"
 #include "evolver/batch_stream.h"
 #include "evolver/byte_buffer.h"
@@ -24,6 +26,14 @@ constexpr const char* kMagicV1 = "EVOLOCO-CHECKPOINT 1";
 using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+// CPU s of this process so far, all threads (user + system).
+double process_cpu_s() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
+         1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
 }
 
 uint64_t text_hash(const std::string& s) {
@@ -341,7 +351,11 @@ RunCounters EvolverRun::run(const AfterBatch& after_batch, const std::function<b
   Ranks& ranks = ranks_ ? *ranks_ : local;
   const bool root = ranks.is_root();
   const int N = ranks.size();
-  const auto t0 = Clock::now();
+  // The session's start; moved forward by every pause, so wall_s leaves the pauses out.
+  auto t0 = Clock::now();
+  const double cpu0 = process_cpu_s();
+  const int64_t steps0 = c_.steps;
+  double paused_cpu_s = 0;
   const double wall0 = c_.wall_s;
   auto last_checkpoint = t0;
   const int B = me_.settings().batch;
@@ -428,14 +442,20 @@ RunCounters EvolverRun::run(const AfterBatch& after_batch, const std::function<b
     c_.side_s += seconds_since(tm);
     stream.submit(gs, evals[h & 1]);
   };
+  // Whether the root pauses after batch h (set_pause): it reaches a multiple of pause_every_.
+  auto pause_after = [&](int64_t h) {
+    return root && pause_ && pause_every_ > 0 && (h + 1) * B / pause_every_ > h * B / pause_every_;
+  };
   bool go = agree_go();
   if (go) queue(g);
   while (go) {
     // While batch g evaluates: generation g-1 is verified and inserted, and batch g+1 is made
     // from the archive without generation g (the one-generation lag of the rule in
-    // evolver_run.h) and queued behind g.
+    // evolver_run.h) and queued behind g. Before a pause nothing is queued ahead: batch g+1 is
+    // then made after it, from the same archive (generation g is inserted only next round).
     const int changed = insert_pending(ranks);
-    const bool queued_next = may_follow(g);
+    const bool pause_here = pause_after(g) && may_follow(g);  // not after the budget's last
+    const bool queued_next = may_follow(g) && !pause_here;
     if (queued_next) queue(g + 1);
     const auto tw = Clock::now();
     c_.eval_s += stream.wait();
@@ -493,6 +513,20 @@ RunCounters EvolverRun::run(const AfterBatch& after_batch, const std::function<b
         c_.full_coverage_s = c_.wall_s;
         c_.full_coverage_evaluations = c_.evaluations;
       }
+      if (pause_here) {
+        // The evaluator is idle (nothing was queued behind batch g).
+        const auto tp = Clock::now();
+        const double cp = process_cpu_s();
+        pause_();
+        paused_cpu_s += process_cpu_s() - cp;
+        const auto paused = Clock::now() - tp;
+        c_.paused_s += std::chrono::duration<double>(paused).count();
+        ++c_.pauses;
+        t0 += paused;
+        last_checkpoint += paused;
+      }
+      c_.cpu_s = process_cpu_s() - cpu0 - paused_cpu_s;
+      c_.session_steps = c_.steps - steps0;
       if (after_batch) after_batch(c_, changed);
       if (!opt_.checkpoint.empty() &&
           std::chrono::duration<double>(now - last_checkpoint).count() >=
@@ -512,6 +546,8 @@ RunCounters EvolverRun::run(const AfterBatch& after_batch, const std::function<b
   insert_pending(ranks);
   c_.wall_s = wall0 + seconds_since(t0);
   c_.session_s = seconds_since(t0);
+  c_.cpu_s = process_cpu_s() - cpu0 - paused_cpu_s;
+  c_.session_steps = c_.steps - steps0;
   return c_;
 }
 

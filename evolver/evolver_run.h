@@ -38,8 +38,12 @@ struct RunCounters {
   double eval_s = 0;                      // s the root's evaluator was busy
   double side_s = 0;       // s of verify + insert + make-batch work on the root's main thread
   double eval_wait_s = 0;  // s the root's main thread waited for its own evaluation
-  double session_s = 0;    // s of this session's run()
+  double session_s = 0;    // s of this session's run(), pauses left out
   int64_t session_batches = 0;
+  int64_t session_steps = 0;  // steps of this session
+  double cpu_s = 0;     // CPU s of this process (all threads) in this session's run(), pauses out
+  int64_t pauses = 0;   // set_pause(): pauses taken
+  double paused_s = 0;  // s spent in them (not in wall_s, session_s, cpu_s)
 };
 
 /// What a checkpoint file holds (format 2): a text header (one "key value" per line after the
@@ -91,6 +95,17 @@ class EvolverRun {
   // evaluated.
   void set_verifier(BatchEvaluator* verifier) { verifier_ = verifier; }
 
+  /// Optional, root only: after the batch that reaches every `every_evaluations`-th episode
+  /// (counted from 0, so the same batches in a resumed run), the run queues nothing ahead, lets
+  /// the evaluator go idle and calls `pause()` (the kernel probe times the same evaluator
+  /// there: evolver/kernel_probe.h). The pause's wall and CPU time are left out of wall_s,
+  /// session_s and cpu_s (also out of --budget-s). Changes no result: what is evaluated and
+  /// inserted, and in which order, does not depend on when batches are queued.
+  void set_pause(int64_t every_evaluations, std::function<void()> pause) {
+    pause_every_ = every_evaluations;
+    pause_ = std::move(pause);
+  }
+
   // Called on the root after every batch with the counters and the number of cells that changed.
   using AfterBatch = std::function<void(const RunCounters&, int changed)>;
   // Runs until a budget is spent (or stop() returns true on the root); writes a final
@@ -112,6 +127,8 @@ class EvolverRun {
   MapElites& me_;
   BatchEvaluator& eval_;
   BatchEvaluator* verifier_ = nullptr;
+  int64_t pause_every_ = 0;
+  std::function<void()> pause_;
   Ranks* ranks_;
   RunOptions opt_;
   RunCounters c_;

@@ -91,7 +91,18 @@ void write_summary_json(const std::filesystem::path& path, const Summary& s) {
                   {"messages", s.comm.messages},
                   {"bytes_per_batch", (s.comm.bytes_sent + s.comm.bytes_received) / batches},
                   {"comm_wait_s_per_batch", s.comm.wait_s / batches},
-                  {"eval_s_per_batch", c.eval_s / batches}};
+                  {"eval_s_per_batch", c.eval_s / batches},
+                  {"cpu_s", c.cpu_s},
+                  {"steps_per_cpu_s", c.cpu_s > 0 ? c.session_steps / c.cpu_s : 0.0},
+                  {"pauses", c.pauses},
+                  {"paused_s", c.paused_s}};
+  // The kernel timed in this process, interleaved with the run (--bench-kernel).
+  if (!s.kernel.is_null()) {
+    j["kernel_steps_per_s"] = s.kernel["steps_per_s"];
+    j["kernel_share"] = s.kernel["share_wall"];
+    j["kernel_share_cpu"] = s.kernel["share_cpu"];
+    j["kernel"] = s.kernel;
+  }
   j["archive_id"] = s.archive_id;
   std::ofstream out(path);
   if (!out) throw std::runtime_error("evolver: cannot write '" + path.string() + "'");

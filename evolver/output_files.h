@@ -6,6 +6,8 @@
 #include <filesystem>
 #include <string>
 
+#include <nlohmann/json.hpp>
+
 #include "evolver/evolver_run.h"
 
 namespace evoloco {
@@ -46,6 +48,7 @@ struct Summary {
   int robust_episodes = 1;  ///< K, SRBD episodes per genome evaluation ([robust])
   std::string archive_id;
   bool resumed = false;
+  nlohmann::ordered_json kernel;  ///< --bench-kernel: KernelProbe::json(); null: not measured
 };
 void write_summary_json(const std::filesystem::path& path, const Summary& s);
 

@@ -26,6 +26,12 @@ void add_evolver_run_options(po::options_description& options) {
       "resume", po::value<bool>()->default_value(false)->implicit_value(true),
       "continue from OUT/checkpoint.bin when it exists")(
       "checkpoint-interval-s", po::value<double>()->default_value(10), "s between checkpoints")(
+      "bench-kernel", po::value<int>()->default_value(0),
+      "N >= 2: time the batched kernel on evoloco-bench's whole-episode workload N times in this "
+      "process (before, during and after the run, the run paused) and write it and the "
+      "evolver's share of it into summary.json (\"kernel\"); 0: off")(
+      "bench-kernel-genomes", po::value<int>()->default_value(8192),
+      "episodes per kernel sample (--bench-kernel)")(
       "no-lcm", po::value<bool>()->default_value(false)->implicit_value(true),
       "do not publish over LCM")("quiet",
                                  po::value<bool>()->default_value(false)->implicit_value(true),
