@@ -3,6 +3,7 @@
 // foot box) and the fitness and descriptor of the result. The order of operations per step
 // is documented in docs/evolver.md; a faster evaluator must keep it.
 #include <span>
+#include <type_traits>
 
 #include "core/srbd/descriptor.h"
 #include "core/srbd/policy_runner.h"
@@ -89,7 +90,9 @@ EpisodeResult run_episode(const PolicyRunner& runner, std::span<const float> par
                           const EpisodeRules& rules, const FitnessWeights& weights, int num_cells);
 
 // The episode loop on `model` (the model the body lives in: its box decides the box terms)
-// from state s0, step(state, applied forces) advancing the state one step.
+// from state s0, step(state, applied forces) advancing the state one step. A step that also
+// takes (state, applied, const DerivedState&) gets the state's DerivedState, which the loop
+// computes once per state for its own accounting anyway (the same numbers, less work).
 template <class Step, class OnStep>
 EpisodeResult run_episode_from(const SrbdModel& model, SrbdState s0, Step&& step,
                                const EpisodeRules& rules, const FitnessWeights& weights,
@@ -105,18 +108,29 @@ EpisodeResult run_episode_from(const SrbdModel& model, SrbdState s, Step&& step,
   EpisodeSums sums;
   EpisodeResult r;
   FootForces applied;
+  constexpr bool kDerived =
+      std::is_invocable_v<Step&, SrbdState&, FootForces*, const DerivedState&>;
+  const auto advance = [&](const DerivedState& d) {
+    if constexpr (kDerived) {
+      step(s, &applied, d);
+    } else {
+      (void)d;
+      step(s, &applied);
+    }
+  };
+  DerivedState d = DerivedState::of(model, s);
   for (int t = 0; t < rules.steps; ++t) {
-    step(s, &applied);
+    advance(d);
     r.steps = t + 1;
     if (!all_finite(s)) return r;  // invalid
     on_step(static_cast<const SrbdState&>(s), static_cast<const FootForces&>(applied));
+    d = DerivedState::of(model, s);
     const double x = s.p_world.x() - x0, y = s.p_world.y() - y0;
-    const double yaw = heading_yaw(s.R_world_body);
-    const Eigen::Vector3d e = euler_xyz(s.R_world_body);
+    const Eigen::Vector3d& e = d.euler;
     const double dz = s.p_world.z() - z0;
     double box = 0;
     for (int i = 0; i < model.num_feet(); ++i) {
-      if (s.feet[i].stance) box += model.box_excess(model.foot_offset_body(s, i));
+      if (s.feet[i].stance) box += model.box_excess(d.foot_offset_body[i]);
     }
     const bool fallen = s.p_world.z() < rules.min_height_m ||
                         std::abs(e.x()) > rules.max_tilt_rad ||
@@ -125,8 +139,8 @@ EpisodeResult run_episode_from(const SrbdModel& model, SrbdState s, Step&& step,
     sums.xx += x * x;
     sums.yy += y * y;
     sums.xy += x * y;
-    sums.cos_yaw += std::cos(yaw);
-    sums.sin_yaw += std::sin(yaw);
+    sums.cos_yaw += d.cos_yaw;
+    sums.sin_yaw += d.sin_yaw;
     sums.tilt2 += e.x() * e.x() + e.y() * e.y();
     sums.height2 += dz * dz;
     sums.box += box;
@@ -141,20 +155,25 @@ EpisodeResult run_episode_from(const SrbdModel& model, SrbdState s, Step&& step,
   r.valid = true;
   r.final_x = s.p_world.x() - x0;
   r.final_y = s.p_world.y() - y0;
-  r.final_yaw = heading_yaw(s.R_world_body);
+  r.final_yaw = d.yaw;  // d is always the current state's
   if (!r.terminated && sums.fallen_steps == 0) {
     for (int t = 0; t < rules.fall_margin_steps; ++t) {
-      step(s, &applied);
-      const Eigen::Vector3d e = euler_xyz(s.R_world_body);
-      if (!all_finite(s) || s.p_world.z() < rules.min_height_m ||
-          std::abs(e.x()) > rules.max_tilt_rad || std::abs(e.y()) > rules.max_tilt_rad) {
+      advance(d);
+      if (!all_finite(s)) {
         sums.fallen_steps = 1;  // counted once: fall_event applies, the fraction barely moves
+        break;
+      }
+      d = DerivedState::of(model, s);
+      const Eigen::Vector3d& e = d.euler;
+      if (s.p_world.z() < rules.min_height_m || std::abs(e.x()) > rules.max_tilt_rad ||
+          std::abs(e.y()) > rules.max_tilt_rad) {
+        sums.fallen_steps = 1;
         break;
       }
       if (rules.on_box == ViolationRule::terminate) {  // a terminating rule ends the margin too
         bool outside = false;
         for (int i = 0; i < model.num_feet(); ++i) {
-          outside |= s.feet[i].stance && model.box_excess(model.foot_offset_body(s, i)) > 0;
+          outside |= s.feet[i].stance && model.box_excess(d.foot_offset_body[i]) > 0;
         }
         if (outside) break;
       }
@@ -173,8 +192,10 @@ EpisodeResult run_episode(const PolicyRunner& runner, std::span<const float> par
                           OnStep&& on_step) {
   return run_episode_from(
       runner.model(), runner.model().initial_state(),
-      [&](SrbdState& s, FootForces* applied) { runner.step(s, params, applied); }, rules, weights,
-      num_cells, on_step);
+      [&](SrbdState& s, FootForces* applied, const DerivedState& d) {
+        runner.step(s, params, applied, d);
+      },
+      rules, weights, num_cells, on_step);
 }
 
 }  // namespace evoloco

@@ -21,9 +21,26 @@ PolicyRunner::PolicyRunner(const SrbdModel& model, const ForceMapping& mapping, 
   f0_ = p.mass * p.options.gravity / (p.num_feet * g.stance_fraction());
 }
 
+DerivedState DerivedState::of(const SrbdModel& model, const SrbdState& s) {
+  DerivedState d;
+  d.euler = euler_xyz(s.R_world_body);
+  d.yaw = heading_yaw(s.R_world_body);
+  d.cos_yaw = std::cos(d.yaw);
+  d.sin_yaw = std::sin(d.yaw);
+  for (int i = 0; i < model.num_feet(); ++i) d.foot_offset_body[i] = model.foot_offset_body(s, i);
+  return d;
+}
+
 void PolicyRunner::inputs(const SrbdState& s, std::span<double> in) const {
+  DerivedState d;  // the part inputs() reads
+  d.euler = euler_xyz(s.R_world_body);
+  for (int i = 0; i < model_.num_feet(); ++i) d.foot_offset_body[i] = model_.foot_offset_body(s, i);
+  inputs(s, d, in);
+}
+
+void PolicyRunner::inputs(const SrbdState& s, const DerivedState& d, std::span<double> in) const {
   const int n = model_.num_feet();
-  const Eigen::Vector3d e = euler_xyz(s.R_world_body);
+  const Eigen::Vector3d& e = d.euler;
   in[kPolicyInputHeight] = s.p_world.z() - model_.parameters().start_height;
   for (int k = 0; k < 3; ++k) {
     in[kPolicyInputVelocity + k] = s.v_world[k];
@@ -32,7 +49,7 @@ void PolicyRunner::inputs(const SrbdState& s, std::span<double> in) const {
   }
   const int T = model_.gait().cycle_steps;
   for (int i = 0; i < n; ++i) {
-    const Eigen::Vector3d r = model_.foot_offset_body(s, i);
+    const Eigen::Vector3d& r = d.foot_offset_body[i];
     for (int k = 0; k < 3; ++k) in[policy_input_foot_offset(i) + k] = r[k];
     in[policy_input_phase(n, i)] = static_cast<double>(s.feet[i].phase % T) / T;
   }
@@ -40,8 +57,16 @@ void PolicyRunner::inputs(const SrbdState& s, std::span<double> in) const {
 
 void PolicyRunner::forces_from_outputs(const SrbdState& s, std::span<const double> out,
                                        FootForces& wanted) const {
-  const double yaw = heading_yaw(s.R_world_body);
-  const double c = std::cos(yaw), sn = std::sin(yaw);
+  DerivedState d;  // the part forces_from_outputs() reads
+  d.yaw = heading_yaw(s.R_world_body);
+  d.cos_yaw = std::cos(d.yaw);
+  d.sin_yaw = std::sin(d.yaw);
+  forces_from_outputs(s, d, out, wanted);
+}
+
+void PolicyRunner::forces_from_outputs(const SrbdState& s, const DerivedState& d,
+                                       std::span<const double> out, FootForces& wanted) const {
+  const double c = d.cos_yaw, sn = d.sin_yaw;
   const double ft_scale = mapping_.tangential_ratio * model_.parameters().options.mu;
   Eigen::Vector2d tau_xy = Eigen::Vector2d::Zero();  // N m, world, wanted roll/pitch torque
   int n_stance = 0;
@@ -110,13 +135,18 @@ void PolicyRunner::forces_from_outputs(const SrbdState& s, std::span<const doubl
 }
 
 void PolicyRunner::step(SrbdState& s, std::span<const float> params, FootForces* applied) const {
+  step(s, params, applied, DerivedState::of(model_, s));
+}
+
+void PolicyRunner::step(SrbdState& s, std::span<const float> params, FootForces* applied,
+                        const DerivedState& d) const {
   std::array<double, kMaxPolicyInputs> in;
   std::array<double, kMaxPolicyOutputs> out;
-  inputs(s, in);
+  inputs(s, d, in);
   policy_forward(shape_, params, std::span<const double>(in.data(), shape_.num_inputs),
                  std::span<double>(out.data(), shape_.num_outputs));
   FootForces wanted;
-  forces_from_outputs(s, out, wanted);
+  forces_from_outputs(s, d, out, wanted);
   model_.step(s, wanted, applied);
 }
 

@@ -36,6 +36,17 @@ struct ForceMapping {
   double height_kd = 0.0;          // 1/s
 };
 
+/// What the policy input, the force mapping and the episode accounting all compute from one
+/// state: computed once per state by the episode loop (run_episode) instead of three times, with
+/// the same functions, so every number is the same as computing it where it is used.
+struct DerivedState {
+  Eigen::Vector3d euler;  ///< euler_xyz(R)
+  double yaw = 0;         ///< heading_yaw(R)
+  double cos_yaw = 1, sin_yaw = 0;
+  std::array<Eigen::Vector3d, kMaxFeet> foot_offset_body;  ///< SrbdModel::foot_offset_body
+  static DerivedState of(const SrbdModel& model, const SrbdState& s);
+};
+
 class PolicyRunner {
  public:
   PolicyRunner(const SrbdModel& model, const ForceMapping& mapping, int num_hidden = 5);
@@ -52,6 +63,13 @@ class PolicyRunner {
                            FootForces& wanted) const;
   /// One policy step: inputs -> network -> forces -> model.step. `applied` may be null.
   void step(SrbdState& s, std::span<const float> params, FootForces* applied = nullptr) const;
+  /// The same with `derived` = DerivedState::of(model(), s) given (the same numbers).
+  void step(SrbdState& s, std::span<const float> params, FootForces* applied,
+            const DerivedState& derived) const;
+  /// inputs() and forces_from_outputs() from a state's DerivedState (the same numbers).
+  void inputs(const SrbdState& s, const DerivedState& d, std::span<double> input) const;
+  void forces_from_outputs(const SrbdState& s, const DerivedState& d,
+                           std::span<const double> outputs, FootForces& wanted) const;
 
  private:
   const SrbdModel& model_;
