@@ -43,7 +43,7 @@ void MapElites::make_genomes(uint64_t seed, int64_t generation, int first, int c
   const bool random =
       static_cast<double>(filled.size()) < s_.random_fraction * s_.num_cells || filled.empty();
   const ZigguratTables& zig = ZigguratTables::get();
-  const auto make = [&](int k) {
+  const auto make = [&](int k, std::vector<double>& normals) {
     const int i = first + k;
     Rng rng = Rng::stream(seed, static_cast<uint64_t>(generation), static_cast<uint64_t>(i));
     float* g = genomes.data() + static_cast<size_t>(k) * P;
@@ -51,21 +51,29 @@ void MapElites::make_genomes(uint64_t seed, int64_t generation, int first, int c
       for (size_t j = 0; j < P; ++j) g[j] = static_cast<float>(rng.uniform(s_.init_lo, s_.init_hi));
       return;
     }
-    const auto& x = cells_[filled[rng.below(filled.size())]].params;
-    const auto& y = cells_[filled[rng.below(filled.size())]].params;
+    const float* x = cells_[filled[rng.below(filled.size())]].params.data();
+    const float* y = cells_[filled[rng.below(filled.size())]].params.data();
     const double line = s_.sigma_line * rng.normal_zig(zig);
+    // The draws first (the random stream is sequential), then the arithmetic, which then
+    // vectorises: the same numbers as one loop (no contraction in ISO C++ mode).
+    double* n = normals.data();
+    for (size_t j = 0; j < P; ++j) n[j] = rng.normal_zig(zig);
+    const double sigma_iso = s_.sigma_iso;
+    const float lo = s_.lo, hi = s_.hi;
     for (size_t j = 0; j < P; ++j) {
-      const double v = x[j] + s_.sigma_iso * rng.normal_zig(zig) + line * (y[j] - x[j]);
-      g[j] = std::clamp(static_cast<float>(v), s_.lo, s_.hi);
+      const double v = x[j] + sigma_iso * n[j] + line * (y[j] - x[j]);
+      g[j] = std::clamp(static_cast<float>(v), lo, hi);
     }
   };
   if (!pool || pool->workers() == 0) {
-    for (int k = 0; k < count; ++k) make(k);
+    std::vector<double> normals(P);
+    for (int k = 0; k < count; ++k) make(k, normals);
     return;
   }
   const int parts = pool->workers() + 1;
   pool->run([&](int part) {
-    for (int k = part; k < count; k += parts) make(k);
+    std::vector<double> normals(P);
+    for (int k = part; k < count; k += parts) make(k, normals);
   });
 }
 
