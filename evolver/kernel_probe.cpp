@@ -111,7 +111,8 @@ nlohmann::ordered_json KernelProbe::json(const RunCounters& c) const {
   for (size_t k = 0; k < samples_.size(); ++k) {
     j["series"].push_back({samples_[k].run_evaluations, rates[k], cpu_rates[k]});
   }
-  const double evo_wall = c.session_s > 0 ? static_cast<double>(c.session_steps) / c.session_s : 0;
+  // summary.json's steps_per_s (over the run's wall_s, which continues over resumes).
+  const double evo_wall = c.wall_s > 0 ? static_cast<double>(c.steps) / c.wall_s : 0;
   const double evo_cpu = c.cpu_s > 0 ? static_cast<double>(c.session_steps) / c.cpu_s : 0;
   j["evolver_steps_per_s"] = evo_wall;
   j["evolver_steps_per_cpu_s"] = evo_cpu;

@@ -11,3 +11,7 @@ if(EVOLOCO_HAVE_MPI AND EVOLOCO_MPIRUN)
                    NETNS TIMEOUT 400)
   target_compile_definitions(evolver_mpi_test PRIVATE EVOLOCO_MPIRUN="${EVOLOCO_MPIRUN}")
 endif()
+# evoloco-evolver --bench-kernel (the kernel timed in the evolver's process; no LCM).
+evoloco_add_test(evolver_bench_kernel_test SOURCES evolver_bench_kernel_test.cpp
+                 LIBS evolver test_support LABEL integration TIMEOUT 300)
+add_dependencies(evolver_bench_kernel_test evoloco-evolver)

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <thread>
 
 #include "core/archive/archive_file.h"
 #include "core/srbd/srbd_config.h"
@@ -92,6 +93,50 @@ TEST(EvolverRun, SameArchiveForOneOrTwoThreadsBatched) {
   EXPECT_GT(filled, 5);
   EXPECT_EQ(c1.steps, c2.steps);
   EXPECT_EQ(encode_archive(a1), encode_archive(a2));
+}
+
+// A pause (the kernel probe's slot, --bench-kernel) after every 256th episode: the evaluator is
+// idle in it (nothing was queued ahead), the run's result is the one without pauses, and the
+// pause's time is counted apart.
+TEST(EvolverRun, PausesChangeNoResult) {
+  const SrbdWorld world(short_setup());
+  RunCounters plain;
+  const archive_t a = run_to_end(world, 2, 1280, {}, false, &plain, "batched");
+
+  MapElites me(small_settings(), world.runner().shape().num_params());
+  const auto ev = make_evaluator("batched", world, me.settings().num_cells, 2);
+  RunOptions o;
+  o.seed = 42;
+  o.budget_evals = 1280;
+  o.config_text = "test";
+  EvolverRun run(me, *ev, o);
+  const size_t P = static_cast<size_t>(me.num_params());
+  const std::vector<float> probe_genomes(4 * P, 0.05f);
+  std::vector<Evaluation> probe_before(4), probe_in(4);
+  ev->evaluate(probe_genomes, probe_before);
+  std::vector<int64_t> at;
+  run.set_pause(256, [&] {
+    at.push_back(run.counters().evaluations);
+    ev->evaluate(probe_genomes, probe_in);  // the evaluator is idle: this is allowed
+    EXPECT_EQ(probe_in[3].fitness, probe_before[3].fitness);
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  });
+  const RunCounters c = run.run();
+  // After the batches that reach 256, 512, 768 and 1024 episodes; not after the last one.
+  EXPECT_EQ(at, (std::vector<int64_t>{256, 512, 768, 1024}));
+  EXPECT_EQ(c.pauses, 4);
+  EXPECT_GE(c.paused_s, 0.08);
+  EXPECT_EQ(c.session_steps, c.steps);
+  EXPECT_GT(c.cpu_s, 0);
+  EXPECT_EQ(c.steps, plain.steps);
+  ArchiveInfo info;
+  info.gait = "trot";
+  info.num_inputs = 26;
+  info.num_hidden = 5;
+  info.num_outputs = 12;
+  info.evaluations = c.evaluations;
+  info.steps = c.steps;
+  EXPECT_EQ(encode_archive(to_archive(me, info, 0, 0)), encode_archive(a));
 }
 
 TEST(EvolverRun, ResumeEqualsUninterruptedBatched) {
