@@ -80,7 +80,8 @@ Controller::Controller(const RobotModel& robot, const ControllerParams& params)
             }()),
       impedance_(robot, ImpedanceGains{params.kp, params.kd, params.gravity_compensation,
                                        params.torque_limit_scale}),
-      srbd_(robot.srbd_parameters()) {
+      srbd_(robot.srbd_parameters()),
+      tracker_(params.tracking, srbd_.mass, srbd_.inertia_com, srbd_.com_body, legs_) {
   command_.num_joints = n_;
   for (auto* v : {&command_.tau_ff, &command_.q_des, &command_.qd_des, &command_.kp, &command_.kd})
     v->assign(n_, 0.0);
@@ -527,13 +528,14 @@ void Controller::start_walk(const robot_state_t& s, int cell) {
     const archive_cell_t& c = archive_->cells[cell];
     reference_->start(
         c.params, measured.pos_world.x(), measured.pos_world.y(), yaw_of(measured.rot_world),
-        params_.closed_loop ? params_.closed_loop_gain : 0.0, params_.closed_loop_channels);
-    if (params_.closed_loop) {
+        resynchronising() ? params_.closed_loop_gain : 0.0, params_.closed_loop_channels);
+    if (resynchronising()) {
       nominal_->start(c.params, measured.pos_world.x(), measured.pos_world.y(),
                       yaw_of(measured.rot_world), 0.0);
     }
   }
   walk_ticks_ = 0;  // both paths: the closed-loop lag ring refills from this stand
+  tracker_.reset(reference_->time_s());
   ik_base_.pos_world = reference_->sample().base_pos_world;
   ik_base_.rot_world = reference_->sample().base_rot_world;
   q_d_ = q_stand_;
@@ -576,8 +578,9 @@ void Controller::walk_tick(const robot_state_t& s) {
   const MeasuredBase& fed_back =
       measured_ring_[(walk_ticks_ + static_cast<int64_t>(ring) - lag) % ring];
   ++walk_ticks_;
-  const ReferenceSample& ref = reference_->advance(params_.dt_s, lag > 0 ? &fed_back : &measured);
-  if (params_.closed_loop) nominal_->advance(params_.dt_s, nullptr);
+  const ReferenceSample& ref = reference_->advance(
+      params_.dt_s, lag > 0 && resynchronising() ? &fed_back : &measured);
+  if (resynchronising()) nominal_->advance(params_.dt_s, nullptr);
   if (cycles_ && reference_->valid() && reference_->step_index() >= cycles_->cycle_steps()) {
     on_cycle_boundary(s, measured);  // ref (the reference's sample) now starts the next cycle
   }
@@ -587,22 +590,39 @@ void Controller::walk_tick(const robot_state_t& s) {
     stop_tick();
     return;
   }
+  const bool track_plan = tracking();
+  if (track_plan) {
+    std::array<bool, kMaxWbikLegs> robot_contact{};
+    std::array<double, kMaxWbikLegs> progress{};
+    for (int i = 0; i < legs_; ++i) {
+      robot_contact[i] = s.foot_contact[i];
+      progress[i] = ref.stance[i] ? 1.0 : reference_->swing_progress(i);
+    }
+    tracker_.update(reference_->time_s(), ref, measured, robot_contact, progress);
+  }
   WbikTargets t;
   t.base.pos_world = ref.base_pos_world;
   t.base.rot_world = ref.base_rot_world;
+  if (track_plan &&
+      params_.tracking.stance_targets == PlanTrackingParams::StanceTargets::measured_base) {
+    // The legs' targets from the measured trunk: the springs hold no trunk pose of their own.
+    t.base.pos_world = ik_base_.pos_world = measured.pos_world;
+    t.base.rot_world = ik_base_.rot_world = measured.rot_world;
+  }
   std::array<Eigen::Vector3d, kMaxWbikLegs> foot_vel;
   foot_vel.fill(Eigen::Vector3d::Zero());  // {} would leave Eigen vectors uninitialised
   for (int i = 0; i < legs_; ++i) {
-    t.foot_pos_world[i] =
-        ref.foot_pos_world[i] + Eigen::Vector3d(0, 0, robot_.legs()[i].foot_radius);
+    const Eigen::Vector3d& foot =
+        track_plan ? tracker_.foot_target_world()[i] : ref.foot_pos_world[i];
+    t.foot_pos_world[i] = foot + Eigen::Vector3d(0, 0, robot_.legs()[i].foot_radius);
     foot_vel[i] = ref.foot_vel_world[i];
   }
   track(t, ref.base_linvel_world, ref.base_angvel_world, foot_vel);
-  // Closed loop with the height fed back: the position targets sit where the robot is, so no
-  // spring deflection carries the weight any more; the SRBD's normal forces must
+  // Closed loop with the height fed back, or tracking the plan: the position targets no
+  // longer carry the weight by the springs' deflection; the SRBD's normal forces must
   // (docs/controller.md).
   const ControllerParams::ContactFeedforward feedforward =
-      params_.closed_loop && params_.closed_loop_channels.height
+      track_plan || (params_.closed_loop && params_.closed_loop_channels.height)
           ? ControllerParams::ContactFeedforward::full
           : params_.contact_feedforward;
   if (feedforward != ControllerParams::ContactFeedforward::off) {
@@ -610,7 +630,7 @@ void Controller::walk_tick(const robot_state_t& s) {
     force.fill(Eigen::Vector3d::Zero());
     std::array<bool, kMaxWbikLegs> contact{};
     for (int i = 0; i < legs_; ++i) {
-      force[i] = ref.foot_force_world[i];
+      force[i] = track_plan ? tracker_.foot_force_world()[i] : ref.foot_force_world[i];
       if (feedforward == ControllerParams::ContactFeedforward::horizontal) {
         force[i].z() = 0;  // the support stays with the springs: no saturation
       }
@@ -773,9 +793,11 @@ void Controller::restart_cycle(int cell, int cycle, const MeasuredBase& measured
   }
   const std::span<const float> params(archive_->cells[cell].params);
   reference_->start_from(params, e, anchor.x(), anchor.y(), anchor_yaw,
-                         params_.closed_loop ? params_.closed_loop_gain : 0.0,
+                         resynchronising() ? params_.closed_loop_gain : 0.0,
                          params_.closed_loop_channels);
-  if (params_.closed_loop) nominal_->start_from(params, e, anchor.x(), anchor.y(), anchor_yaw, 0.0);
+  if (resynchronising()) {
+    nominal_->start_from(params, e, anchor.x(), anchor.y(), anchor_yaw, 0.0);
+  }
   walk_entry_ = cycle;
   status_.active_cell = cell;
   reference_msg_.cell = cell;

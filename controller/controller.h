@@ -21,6 +21,7 @@
 #include "controller/cycle_library.h"
 #include "controller/drive.h"
 #include "controller/impedance.h"
+#include "controller/plan_tracking.h"
 #include "controller/srbd_reference.h"
 #include "controller/wbik.h"
 #include "core/srbd/srbd_config.h"
@@ -52,6 +53,12 @@ struct ControllerParams {
   // the lagged state, says it should be now: a deflection that grows with the velocity error,
   // the damping that the targets-at-the-robot closed loop otherwise lacks (docs/controller.md).
   int closed_loop_lag_ticks = 0;
+  /// How closed loop closes the loop: resync (the SRBD state is re-synchronised with the
+  /// measured robot and the policy acts from there) or track (the policy's open-loop episode
+  /// is the plan; a PD wrench, corrected footholds and stance targets hold the robot on it).
+  enum class ClosedLoopScheme { resync, track };
+  ClosedLoopScheme closed_loop_scheme = ClosedLoopScheme::track;
+  PlanTrackingParams tracking;  ///< the track scheme's gains
   double max_tilt_rad = 0.8;       // fault beyond this trunk tilt
   double min_base_height_m = 0.2;  // fault below this trunk height
   double damping_kd = 2.0;         // N m s/rad, own damping command (when not relying on the robot)
@@ -96,8 +103,10 @@ class Controller {
   /// in closed loop a shadow reference that is never re-synchronised, else reference().
   /// What a walk is measured against: the cell's promise, not the re-synchronised reference.
   const SrbdReference* nominal_reference() const {
-    return params_.closed_loop ? nominal_.get() : reference_.get();
+    return resynchronising() ? nominal_.get() : reference_.get();
   }
+  /// Closed loop with the track scheme: the tracker's error, forces and targets of this tick.
+  const PlanTracker* tracker() const { return tracking() ? &tracker_ : nullptr; }
   // Nearest filled cell to a heading, -1 without an archive or cells.
   int cell_for_heading(double heading_rad) const;
   /// The gait cycles of the loaded archive (null without one or with drive.continuous off).
@@ -106,6 +115,16 @@ class Controller {
   int active_cycle() const { return walk_entry_; }
 
  private:
+  /// Closed loop that re-synchronises the SRBD (scheme resync).
+  bool resynchronising() const {
+    return params_.closed_loop &&
+           params_.closed_loop_scheme == ControllerParams::ClosedLoopScheme::resync;
+  }
+  /// Closed loop that tracks the open-loop plan (scheme track).
+  bool tracking() const {
+    return params_.closed_loop &&
+           params_.closed_loop_scheme == ControllerParams::ClosedLoopScheme::track;
+  }
   void enter(int8_t mode);
   void fault(int32_t bit, const std::string& text);
   void fill_damping(const robot_state_t& state);
@@ -142,6 +161,7 @@ class Controller {
   std::unique_ptr<SrbdWorld> world_;
   std::unique_ptr<SrbdReference> reference_;
   std::unique_ptr<SrbdReference> nominal_;  // closed loop: the open-loop plan (shadow)
+  PlanTracker tracker_;                     // closed loop, scheme track
   // Closed loop: the last measured states (ring), for closed_loop_lag_ticks.
   static constexpr int kMaxClosedLoopLag = 64;
   std::array<MeasuredBase, kMaxClosedLoopLag + 1> measured_ring_;

@@ -46,6 +46,40 @@ void add_controller_options(po::options_description& o) {
       "reference.closed_loop_lag_ms", po::value<double>()->default_value(5.0, "5"),
       "closed loop: feed back the robot as it was this long ago (ms, whole control ticks; "
       "a lag lets the joint springs damp the velocity error)")(
+      "reference.closed_loop_scheme", po::value<std::string>()->default_value("track"),
+      "closed loop: track (the policy's open-loop episode is the plan; a PD wrench on the "
+      "measured base, corrected footholds and stance targets hold the robot on it) or resync "
+      "(the SRBD is re-synchronised with the measured base and the policy acts from there)")(
+      "track.kp_position_per_s2", po::value<double>()->default_value(100.0),
+      "track scheme: corrective force = mass (kp e_pos + kd e_vel), COM, plan minus measured")(
+      "track.kd_position_per_s", po::value<double>()->default_value(20.0), "track scheme: as kp")(
+      "track.kp_orientation_per_s2", po::value<double>()->default_value(100.0),
+      "track scheme: corrective moment = I (kp e_rot + kd e_angvel), world axes")(
+      "track.kd_orientation_per_s", po::value<double>()->default_value(20.0),
+      "track scheme: as kp_orientation")(
+      "track.friction_mu", po::value<double>()->default_value(0.6),
+      "track scheme: friction pyramid of the corrected foot forces")(
+      "track.normal_force_min_n", po::value<double>()->default_value(0.0),
+      "N, track scheme: least normal force of a loaded foot")(
+      "track.normal_force_max_n", po::value<double>()->default_value(400.0),
+      "N, track scheme: largest normal force of a loaded foot")(
+      "track.moment_weight_per_m2", po::value<double>()->default_value(10.0),
+      "track scheme: weight of the moment rows in the force distribution")(
+      "track.foothold_velocity_gain_s", po::value<double>()->default_value(0.0),
+      "s, track scheme: swing footholds move by this times (v_meas - v_plan)")(
+      "track.foothold_position_gain", po::value<double>()->default_value(0.0),
+      "track scheme: swing footholds move by this times (p_meas - p_plan)")(
+      "track.max_foothold_shift_m", po::value<double>()->default_value(0.15),
+      "m, track scheme: bound of the foothold correction")(
+      "track.swing_from_measured", po::value<bool>()->default_value(false),
+      "track scheme: swing targets expressed from the measured trunk (the foot lands where "
+      "asked in the world)")(
+      "track.stance_targets", po::value<std::string>()->default_value("plan"),
+      "track scheme: a stance foot's target after touch-down: plan (the plan's foothold), "
+      "measured_feet (where the foot stands: the springs pull the trunk to the plan), "
+      "measured_base (legs' targets from the measured trunk: the springs only damp)")(
+      "track.stance_blend_s", po::value<double>()->default_value(0.1),
+      "s, track scheme: blend of a stance target from its touch-down value")(
       "drive.continuous", po::value<bool>()->default_value(true),
       "walks go on gait cycle after gait cycle until stopped (false: one policy episode)")(
       "drive.resync", po::value<std::string>()->default_value("robot"),
@@ -176,6 +210,38 @@ ControllerParams controller_params(const Config& c, const RobotModel& robot,
       c.get_in_range<double>("reference.closed_loop_lag_ms", 0.0, 1000.0) * 1e-3 / p.dt_s));
   if (p.closed_loop_lag_ticks > 64)
     c.fail("reference.closed_loop_lag_ms", "is more than 64 control ticks");
+  const std::string scheme = c.get<std::string>("reference.closed_loop_scheme");
+  if (scheme == "resync")
+    p.closed_loop_scheme = ControllerParams::ClosedLoopScheme::resync;
+  else if (scheme == "track")
+    p.closed_loop_scheme = ControllerParams::ClosedLoopScheme::track;
+  else
+    c.fail("reference.closed_loop_scheme", "must be resync or track");
+  PlanTrackingParams& tr = p.tracking;
+  tr.kp_position_per_s2 = c.get_in_range<double>("track.kp_position_per_s2", 0.0, 1e5);
+  tr.kd_position_per_s = c.get_in_range<double>("track.kd_position_per_s", 0.0, 1e4);
+  tr.kp_orientation_per_s2 = c.get_in_range<double>("track.kp_orientation_per_s2", 0.0, 1e5);
+  tr.kd_orientation_per_s = c.get_in_range<double>("track.kd_orientation_per_s", 0.0, 1e4);
+  tr.distribution.friction_mu = c.get_in_range<double>("track.friction_mu", 0.0, 10.0);
+  tr.distribution.normal_force_min_n = c.get_in_range<double>("track.normal_force_min_n", 0.0, 1e4);
+  tr.distribution.normal_force_max_n =
+      c.get_in_range<double>("track.normal_force_max_n", tr.distribution.normal_force_min_n, 1e5);
+  tr.distribution.moment_weight_per_m2 =
+      c.get_in_range<double>("track.moment_weight_per_m2", 0.0, 1e6);
+  tr.foothold_velocity_gain_s = c.get_in_range<double>("track.foothold_velocity_gain_s", 0.0, 10.0);
+  tr.foothold_position_gain = c.get_in_range<double>("track.foothold_position_gain", -10.0, 10.0);
+  tr.max_foothold_shift_m = c.get_in_range<double>("track.max_foothold_shift_m", 0.0, 1.0);
+  tr.swing_from_measured = c.get<bool>("track.swing_from_measured");
+  const std::string st = c.get<std::string>("track.stance_targets");
+  if (st == "plan")
+    tr.stance_targets = PlanTrackingParams::StanceTargets::plan;
+  else if (st == "measured_feet")
+    tr.stance_targets = PlanTrackingParams::StanceTargets::measured_feet;
+  else if (st == "measured_base")
+    tr.stance_targets = PlanTrackingParams::StanceTargets::measured_base;
+  else
+    c.fail("track.stance_targets", "must be plan, measured_feet or measured_base");
+  tr.stance_blend_s = c.get_in_range<double>("track.stance_blend_s", 0.0, 10.0);
   DriveParams& d = p.drive;
   d.continuous = c.get<bool>("drive.continuous");
   const std::string resync = c.get<std::string>("drive.resync");

@@ -116,7 +116,12 @@ class SrbdReference {
   }
   double swing_remaining_s(int foot) const {
     return std::max(0.0, liftoff_t_[foot] + swing_[foot].duration_s() - t_s_);
-  }  // false once the SRBD state went non-finite
+  }
+  /// For a foot in swing now: 0 at lift-off, 1 at the planned touch-down.
+  double swing_progress(int foot) const {
+    const double d = swing_[foot].duration_s();
+    return d > 0 ? std::clamp((t_s_ - liftoff_t_[foot]) / d, 0.0, 1.0) : 1.0;
+  }
 
  private:
   void srbd_step(const MeasuredBase* measured);

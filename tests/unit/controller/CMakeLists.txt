@@ -6,3 +6,4 @@ evoloco_add_test(srbd_reference_test SOURCES srbd_reference_test.cpp LIBS contro
 evoloco_add_test(controller_test SOURCES controller_test.cpp LIBS controller simulator LABEL unit)
 evoloco_add_test(controller_options_test SOURCES controller_options_test.cpp LIBS controller test_support LABEL unit)
 evoloco_add_test(closed_loop_identity_test SOURCES closed_loop_identity_test.cpp LIBS controller LABEL unit)
+evoloco_add_test(wrench_distribution_test SOURCES wrench_distribution_test.cpp LIBS controller LABEL unit)

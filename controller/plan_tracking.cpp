@@ -1,0 +1,106 @@
+#include "controller/plan_tracking.h"
+
+#include <algorithm>
+
+namespace evoloco {
+
+namespace {
+double smooth_step(double x) {
+  x = std::clamp(x, 0.0, 1.0);
+  return x * x * x * (10 - 15 * x + 6 * x * x);
+}
+}  // namespace
+
+PlanTracker::PlanTracker(const PlanTrackingParams& params, double mass_kg,
+                         const Eigen::Matrix3d& inertia_com_body, const Eigen::Vector3d& com_body,
+                         int num_feet)
+    : params_(params),
+      mass_kg_(mass_kg),
+      inertia_com_body_(inertia_com_body),
+      com_body_(com_body),
+      num_feet_(std::min(num_feet, kMaxWbikLegs)) {
+  reset(0);
+}
+
+void PlanTracker::reset(double t_s) {
+  for (auto* a : {&force_, &target_, &offset_, &touchdown_offset_, &liftoff_offset_})
+    a->fill(Eigen::Vector3d::Zero());
+  loaded_.fill(false);
+  was_stance_.fill(true);  // a walk starts from a stand: every plan stance foot just landed
+  touchdown_t_.fill(t_s);
+  error_ = {};
+}
+
+void PlanTracker::update(double t_s, const ReferenceSample& plan, const MeasuredBase& m,
+                         const std::array<bool, kMaxWbikLegs>& contact,
+                         const std::array<double, kMaxWbikLegs>& swing_progress) {
+  const PlanTrackingParams& p = params_;
+  // The measured and planned COM state (world).
+  const Eigen::Matrix3d& R_m = m.rot_world;
+  const Eigen::Matrix3d& R_p = plan.base_rot_world;
+  const Eigen::Vector3d omega_m = R_m * m.angvel_body;
+  const Eigen::Vector3d com_offset_m = R_m * com_body_;
+  const Eigen::Vector3d com_m = m.pos_world + com_offset_m;
+  const Eigen::Vector3d vcom_m = m.linvel_world + omega_m.cross(com_offset_m);
+  const Eigen::Vector3d& omega_p = plan.base_angvel_world;
+  const Eigen::Vector3d vcom_p = plan.base_linvel_world + omega_p.cross(R_p * com_body_);
+  error_.com_pos = plan.com_pos_world - com_m;
+  error_.com_vel = vcom_p - vcom_m;
+  error_.rotation = R_m * rotation_log(R_m.transpose() * R_p);
+  error_.angvel = omega_p - omega_m;
+
+  // Corrective wrench about the measured COM, distributed over the loaded feet.
+  asked_force_ = mass_kg_ * (p.kp_position_per_s2 * error_.com_pos +
+                             p.kd_position_per_s * error_.com_vel);
+  asked_moment_ = R_m * inertia_com_body_ * R_m.transpose() *
+                  (p.kp_orientation_per_s2 * error_.rotation +
+                   p.kd_orientation_per_s * error_.angvel);
+  std::array<Eigen::Vector3d, kMaxWbikLegs> lever;
+  lever.fill(Eigen::Vector3d::Zero());
+  for (int i = 0; i < num_feet_; ++i) {
+    force_[i] = plan.foot_force_world[i];
+    loaded_[i] = plan.stance[i] && contact[i];
+    lever[i] = m.foot_pos_world[i] - com_m;
+  }
+  wrench_ = distribute_wrench(asked_force_, asked_moment_, lever, loaded_, num_feet_,
+                              p.distribution, force_);
+
+  // Foot targets: plan + offset, the offset continuous through lift-off and touch-down.
+  Eigen::Vector3d shift = Eigen::Vector3d::Zero();
+  shift.head<2>() = p.foothold_velocity_gain_s * (-error_.com_vel.head<2>()) +
+                    p.foothold_position_gain * (-error_.com_pos.head<2>());
+  if (shift.norm() > p.max_foothold_shift_m) shift *= p.max_foothold_shift_m / shift.norm();
+  // World point -> where the IK (from the plan's trunk) must put the foot so that, on the
+  // measured trunk, it is there.
+  const Eigen::Matrix3d R_pm = R_p * R_m.transpose();
+  const bool from_measured_base = p.stance_targets == PlanTrackingParams::StanceTargets::measured_base;
+  for (int i = 0; i < num_feet_; ++i) {
+    const Eigen::Vector3d& foot = plan.foot_pos_world[i];
+    if (!plan.stance[i]) {
+      Eigen::Vector3d correction = shift;
+      if (p.swing_from_measured && !from_measured_base) {
+        correction = R_pm * (foot + shift - m.pos_world) + plan.base_pos_world - foot;
+      }
+      const double b = smooth_step(swing_progress[i]);
+      offset_[i] = (1 - b) * liftoff_offset_[i] + b * correction;
+      was_stance_[i] = false;
+    } else {
+      if (!was_stance_[i]) {
+        touchdown_offset_[i] = offset_[i];
+        touchdown_t_[i] = t_s;
+        was_stance_[i] = true;
+      }
+      Eigen::Vector3d goal = Eigen::Vector3d::Zero();
+      if (p.stance_targets != PlanTrackingParams::StanceTargets::plan) {
+        goal = Eigen::Vector3d(m.foot_pos_world[i].x(), m.foot_pos_world[i].y(), 0) - foot;
+      }
+      const double b =
+          p.stance_blend_s > 0 ? smooth_step((t_s - touchdown_t_[i]) / p.stance_blend_s) : 1.0;
+      offset_[i] = (1 - b) * touchdown_offset_[i] + b * goal;
+      liftoff_offset_[i] = offset_[i];
+    }
+    target_[i] = foot + offset_[i];
+  }
+}
+
+}  // namespace evoloco

@@ -1,0 +1,99 @@
+#pragma once
+// Closed loop, scheme `track` (docs/controller.md, "Closed loop that tracks the plan"): the
+// policy's open-loop SRBD episode is the plan, and the controller closes the loop on the
+// measured base around it, as model-based legged stacks do (MIT Cheetah style):
+//  - a corrective wrench from a PD law on the plan-minus-measured COM position and velocity and
+//    the orientation and angular velocity, distributed over the feet in stance (the plan's and
+//    the robot's) and added to the plan's contact forces (fed forward as -J^T f);
+//  - swing footholds moved by the velocity error (Raibert) and, optionally, expressed from the
+//    measured trunk so that the foot lands where it is asked to in the world;
+//  - stance-foot targets blended, after touch-down, from the swing target (no jump of the joint
+//    targets) to the plan's foothold or to where the foot really stands.
+// Fixed-size state per foot; nothing is allocated per tick.
+#include <Eigen/Dense>
+
+#include <array>
+
+#include "controller/srbd_reference.h"
+#include "controller/wbik.h"
+#include "controller/wrench_distribution.h"
+
+namespace evoloco {
+
+struct PlanTrackingParams {
+  /// Corrective wrench: force = mass (kp e_pos + kd e_vel), moment = I_world (kp e_rot +
+  /// kd e_angvel); the errors are plan minus measured, world axes, about the COM.
+  double kp_position_per_s2 = 0;
+  double kd_position_per_s = 0;
+  double kp_orientation_per_s2 = 0;
+  double kd_orientation_per_s = 0;
+  WrenchDistributionOptions distribution;
+  /// Swing footholds move by gain_v (v_meas - v_plan) + gain_p (p_meas - p_plan) (COM, x y),
+  /// bounded by max_foothold_shift_m; blended in over the swing (nothing moves at lift-off).
+  double foothold_velocity_gain_s = 0;
+  double foothold_position_gain = 0;
+  double max_foothold_shift_m = 0.15;
+  /// Swing targets expressed from the measured trunk: the IK places the leg from the plan's
+  /// trunk, so the foot lands off by the trunk's error unless its target is moved by it.
+  bool swing_from_measured = false;
+  /// What a stance foot's target becomes after touch-down: plan (the plan's foothold, as open
+  /// loop), measured_feet (where the foot stands: the joint springs then pull the trunk to the
+  /// plan's pose over the real footholds), measured_base (the legs' targets from the measured
+  /// trunk: the springs only damp, the wrench alone corrects).
+  enum class StanceTargets { plan, measured_feet, measured_base };
+  StanceTargets stance_targets = StanceTargets::plan;
+  double stance_blend_s = 0.1;  ///< s, blend from the touch-down target to the stance target
+};
+
+/// Plan minus measured, world axes (COM; orientation as a rotation vector).
+struct PlanError {
+  Eigen::Vector3d com_pos = Eigen::Vector3d::Zero();
+  Eigen::Vector3d com_vel = Eigen::Vector3d::Zero();
+  Eigen::Vector3d rotation = Eigen::Vector3d::Zero();
+  Eigen::Vector3d angvel = Eigen::Vector3d::Zero();
+};
+
+class PlanTracker {
+ public:
+  PlanTracker(const PlanTrackingParams& params, double mass_kg,
+              const Eigen::Matrix3d& inertia_com_body, const Eigen::Vector3d& com_body,
+              int num_feet);
+
+  /// At the start of a walk: no offsets, every stance foot counts as just landed.
+  void reset(double t_s);
+
+  /// One tick: the error, the contact forces (plan + correction, world) and the foot targets
+  /// (contact points, world, for the WBIK from the plan's trunk, or from the measured trunk
+  /// with StanceTargets::measured_base). `contact`: the robot's feet on the ground;
+  /// `swing_progress`: per foot in swing, 0 at lift-off, 1 at the planned touch-down.
+  void update(double t_s, const ReferenceSample& plan, const MeasuredBase& measured,
+              const std::array<bool, kMaxWbikLegs>& contact,
+              const std::array<double, kMaxWbikLegs>& swing_progress);
+
+  const PlanError& error() const { return error_; }
+  const std::array<Eigen::Vector3d, kMaxWbikLegs>& foot_force_world() const { return force_; }
+  /// Feet whose force is fed forward (the plan's stance and the robot's contact).
+  const std::array<bool, kMaxWbikLegs>& loaded() const { return loaded_; }
+  const std::array<Eigen::Vector3d, kMaxWbikLegs>& foot_target_world() const { return target_; }
+  const WrenchDistributionResult& wrench() const { return wrench_; }
+  /// The corrective wrench asked for (before the distribution's bounds).
+  const Eigen::Vector3d& asked_force_world() const { return asked_force_; }
+  const Eigen::Vector3d& asked_moment_world() const { return asked_moment_; }
+  const PlanTrackingParams& params() const { return params_; }
+
+ private:
+  PlanTrackingParams params_;
+  double mass_kg_;
+  Eigen::Matrix3d inertia_com_body_;
+  Eigen::Vector3d com_body_;
+  int num_feet_;
+  PlanError error_;
+  Eigen::Vector3d asked_force_ = Eigen::Vector3d::Zero(), asked_moment_ = Eigen::Vector3d::Zero();
+  WrenchDistributionResult wrench_;
+  std::array<Eigen::Vector3d, kMaxWbikLegs> force_, target_, offset_, touchdown_offset_,
+      liftoff_offset_;
+  std::array<bool, kMaxWbikLegs> loaded_{}, was_stance_{};
+  std::array<double, kMaxWbikLegs> touchdown_t_{};
+};
+
+}  // namespace evoloco
