@@ -65,13 +65,13 @@ void add_controller_options(po::options_description& o) {
       "N, track scheme: largest normal force of a loaded foot")(
       "track.moment_weight_per_m2", po::value<double>()->default_value(10.0),
       "track scheme: weight of the moment rows in the force distribution")(
-      "track.foothold_velocity_gain_s", po::value<double>()->default_value(0.0),
+      "track.foothold_velocity_gain_s", po::value<double>()->default_value(0.1),
       "s, track scheme: swing footholds move by this times (v_meas - v_plan)")(
       "track.foothold_position_gain", po::value<double>()->default_value(0.0),
       "track scheme: swing footholds move by this times (p_meas - p_plan)")(
       "track.max_foothold_shift_m", po::value<double>()->default_value(0.15),
       "m, track scheme: bound of the foothold correction")(
-      "track.swing_from_measured", po::value<bool>()->default_value(false),
+      "track.swing_from_measured", po::value<bool>()->default_value(true),
       "track scheme: swing targets expressed from the measured trunk (the foot lands where "
       "asked in the world)")(
       "track.stance_targets", po::value<std::string>()->default_value("plan"),
