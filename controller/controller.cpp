@@ -578,8 +578,8 @@ void Controller::walk_tick(const robot_state_t& s) {
   const MeasuredBase& fed_back =
       measured_ring_[(walk_ticks_ + static_cast<int64_t>(ring) - lag) % ring];
   ++walk_ticks_;
-  const ReferenceSample& ref = reference_->advance(
-      params_.dt_s, lag > 0 && resynchronising() ? &fed_back : &measured);
+  const ReferenceSample& ref =
+      reference_->advance(params_.dt_s, lag > 0 && resynchronising() ? &fed_back : &measured);
   if (resynchronising()) nominal_->advance(params_.dt_s, nullptr);
   if (cycles_ && reference_->valid() && reference_->step_index() >= cycles_->cycle_steps()) {
     on_cycle_boundary(s, measured);  // ref (the reference's sample) now starts the next cycle

@@ -58,7 +58,7 @@ struct ControllerParams {
   /// is the plan; a PD wrench, corrected footholds and stance targets hold the robot on it).
   enum class ClosedLoopScheme { resync, track };
   ClosedLoopScheme closed_loop_scheme = ClosedLoopScheme::track;
-  PlanTrackingParams tracking;  ///< the track scheme's gains
+  PlanTrackingParams tracking;     ///< the track scheme's gains
   double max_tilt_rad = 0.8;       // fault beyond this trunk tilt
   double min_base_height_m = 0.2;  // fault below this trunk height
   double damping_kd = 2.0;         // N m s/rad, own damping command (when not relying on the robot)
@@ -166,7 +166,7 @@ class Controller {
   static constexpr int kMaxClosedLoopLag = 64;
   std::array<MeasuredBase, kMaxClosedLoopLag + 1> measured_ring_;
   int64_t walk_ticks_ = 0;
-  std::unique_ptr<CycleLibrary> cycles_;    // continuous walks
+  std::unique_ptr<CycleLibrary> cycles_;  // continuous walks
 
   // Driving: what the walk is for. cell: one cell (looped); heading: hold asked_heading_;
   // go_to: walk to goal_, then stop.

@@ -50,11 +50,11 @@ void PlanTracker::update(double t_s, const ReferenceSample& plan, const Measured
   error_.angvel = omega_p - omega_m;
 
   // Corrective wrench about the measured COM, distributed over the loaded feet.
-  asked_force_ = mass_kg_ * (p.kp_position_per_s2 * error_.com_pos +
-                             p.kd_position_per_s * error_.com_vel);
-  asked_moment_ = R_m * inertia_com_body_ * R_m.transpose() *
-                  (p.kp_orientation_per_s2 * error_.rotation +
-                   p.kd_orientation_per_s * error_.angvel);
+  asked_force_ =
+      mass_kg_ * (p.kp_position_per_s2 * error_.com_pos + p.kd_position_per_s * error_.com_vel);
+  asked_moment_ =
+      R_m * inertia_com_body_ * R_m.transpose() *
+      (p.kp_orientation_per_s2 * error_.rotation + p.kd_orientation_per_s * error_.angvel);
   std::array<Eigen::Vector3d, kMaxWbikLegs> lever;
   lever.fill(Eigen::Vector3d::Zero());
   for (int i = 0; i < num_feet_; ++i) {
@@ -73,7 +73,8 @@ void PlanTracker::update(double t_s, const ReferenceSample& plan, const Measured
   // World point -> where the IK (from the plan's trunk) must put the foot so that, on the
   // measured trunk, it is there.
   const Eigen::Matrix3d R_pm = R_p * R_m.transpose();
-  const bool from_measured_base = p.stance_targets == PlanTrackingParams::StanceTargets::measured_base;
+  const bool from_measured_base =
+      p.stance_targets == PlanTrackingParams::StanceTargets::measured_base;
   for (int i = 0; i < num_feet_; ++i) {
     const Eigen::Vector3d& foot = plan.foot_pos_world[i];
     if (!plan.stance[i]) {

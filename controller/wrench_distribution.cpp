@@ -17,8 +17,8 @@ Eigen::Matrix3d skew(const Eigen::Vector3d& r) {
 WrenchDistributionResult distribute_wrench(
     const Eigen::Vector3d& wrench_force_world, const Eigen::Vector3d& wrench_moment_world,
     const std::array<Eigen::Vector3d, kMaxWbikLegs>& foot_minus_com_world,
-    const std::array<bool, kMaxWbikLegs>& stance, int num_feet,
-    const WrenchDistributionOptions& o, std::array<Eigen::Vector3d, kMaxWbikLegs>& force_world) {
+    const std::array<bool, kMaxWbikLegs>& stance, int num_feet, const WrenchDistributionOptions& o,
+    std::array<Eigen::Vector3d, kMaxWbikLegs>& force_world) {
   WrenchDistributionResult result;
   std::array<int, kMaxWbikLegs> feet{};
   int ns = 0;
@@ -60,8 +60,8 @@ WrenchDistributionResult distribute_wrench(
     Eigen::Vector3d& f = force_world[feet[k]];
     const Eigen::Vector3d before = f;
     f += x.segment<3>(3 * k);
-    f.z() = std::clamp(f.z(), o.normal_force_min_n, std::max(o.normal_force_min_n,
-                                                              o.normal_force_max_n));
+    f.z() = std::clamp(f.z(), o.normal_force_min_n,
+                       std::max(o.normal_force_min_n, o.normal_force_max_n));
     const double limit = o.friction_mu * f.z();
     f.x() = std::clamp(f.x(), -limit, limit);
     f.y() = std::clamp(f.y(), -limit, limit);

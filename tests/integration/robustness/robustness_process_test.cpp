@@ -98,5 +98,32 @@ TEST_F(RobustnessProcess, AnUnknownScenarioIsAnErrorNamingTheOption) {
   EXPECT_FALSE(std::filesystem::exists(dir_->path() / "bad" / "robustness.json"));
 }
 
+TEST_F(RobustnessProcess, ClosedLoopEndsNearerItsPlanThanOpenLoopAfterAPush) {
+  // 100 N sideways for 0.1 s at 5 s into the walk; the walk ends at 6.5 s (this small archive's
+  // own plans fall at 6.7-8 s). The track scheme holds the robot on the plan: it must end
+  // nearer it than open loop, whose joint springs keep the displacement a push leaves.
+  const auto out = dir_->path() / "push";
+  Subprocess suite(
+      {testing::bin_path("evoloco-robustness").string(), "--config",
+       testing::source_path("config/track.ini").string(), "--archive", archive(), "--out",
+       out.string(), "--cells", "0 60 120", "--scenarios", "push_100N_left", "--loop", "both",
+       "--walk_s", "6.5", "--reference.closed_loop_scheme", "track", "--threads", "2"},
+      dir_->path() / "push.log");
+  ASSERT_EQ(suite.wait_for(300s).value_or(-1), 0) << testing::read_text(dir_->path() / "push.log");
+  const nlohmann::json doc = read_json(out / "robustness.json");
+  ASSERT_EQ(doc["scenarios"].size(), 2u);
+  double open_ratio = -1, closed_ratio = -1;
+  for (const auto& s : doc["scenarios"]) {
+    if (s["loop"] == "open") open_ratio = s["median_position_error_ratio"].get<double>();
+    if (s["loop"] == "closed") {
+      closed_ratio = s["median_position_error_ratio"].get<double>();
+      EXPECT_EQ(s["survived"], 3) << "closed loop fell after the push";
+    }
+  }
+  ASSERT_GE(open_ratio, 0);
+  ASSERT_GE(closed_ratio, 0);
+  EXPECT_LT(closed_ratio, 0.5 * open_ratio) << "open " << open_ratio << ", closed " << closed_ratio;
+}
+
 }  // namespace
 }  // namespace evoloco

@@ -133,11 +133,48 @@ TEST(Controller, ClosedLoopOnTheHeightKeepsTheTrunkUp) {
   ControllerParams open = params();
   ControllerParams closed = params();
   closed.closed_loop = true;
+  closed.closed_loop_scheme = ControllerParams::ClosedLoopScheme::resync;
   closed.closed_loop_channels = ClosedLoopChannels::all();
+  ControllerParams tracking = params();
+  tracking.closed_loop = true;
+  tracking.closed_loop_scheme = ControllerParams::ClosedLoopScheme::track;
+  tracking.tracking.kp_position_per_s2 = tracking.tracking.kp_orientation_per_s2 = 100;
+  tracking.tracking.kd_position_per_s = tracking.tracking.kd_orientation_per_s = 20;
+  tracking.tracking.swing_from_measured = true;
   const double open_lowest = lowest_height_walking(open);
   const double closed_lowest = lowest_height_walking(closed);
+  const double tracking_lowest = lowest_height_walking(tracking);
   EXPECT_GT(open_lowest, 0.4);
   EXPECT_GT(closed_lowest, open_lowest - 0.03);
+  EXPECT_GT(tracking_lowest, open_lowest - 0.03);
+}
+
+TEST(Controller, TrackingSchemeMeasuresAgainstItsOwnPlanAndReportsTheError) {
+  ControllerParams p = params();
+  p.closed_loop = true;
+  p.closed_loop_scheme = ControllerParams::ClosedLoopScheme::track;
+  p.tracking.kp_position_per_s2 = p.tracking.kp_orientation_per_s2 = 100;
+  p.tracking.kd_position_per_s = p.tracking.kd_orientation_per_s = 20;
+  Rig rig(p);
+  rig.ctrl.set_archive(random_archive());
+  rig.request(policy_select_t::COMMAND_STAND);
+  rig.run(0.7);
+  rig.request(policy_select_t::COMMAND_WALK, 4);
+  rig.run(0.5);
+  ASSERT_EQ(rig.ctrl.mode(), +controller_status_t::MODE_WALK);
+  // The plan is the reference itself (never re-synchronised), and the tracker sees it.
+  EXPECT_EQ(rig.ctrl.nominal_reference(), rig.ctrl.reference());
+  ASSERT_NE(rig.ctrl.tracker(), nullptr);
+  const PlanError& e = rig.ctrl.tracker()->error();
+  EXPECT_LT(e.com_pos.norm(), 0.05);
+  EXPECT_LT(e.rotation.norm(), 0.1);
+  // The corrective wrench is the PD law on that error (mass times the gains).
+  const Eigen::Vector3d expected =
+      robot().srbd_parameters().mass * (100 * e.com_pos + 20 * e.com_vel);
+  EXPECT_LT((rig.ctrl.tracker()->asked_force_world() - expected).norm(), 1e-9);
+  // Open loop has no tracker.
+  Rig open;
+  EXPECT_EQ(open.ctrl.tracker(), nullptr);
 }
 
 TEST(Controller, StaleStateDampsAndLatchesAFault) {

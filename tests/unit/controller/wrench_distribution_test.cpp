@@ -54,8 +54,7 @@ TEST(WrenchDistribution, SumsToTheAskedWrenchWhenFeasible) {
       }
       auto f = standing_forces(150);
       const auto before = f;
-      const WrenchDistributionResult res =
-          distribute_wrench(F, M, r, stance, 4, exact(), f);
+      const WrenchDistributionResult res = distribute_wrench(F, M, r, stance, 4, exact(), f);
       Eigen::Vector3d sum_f = Eigen::Vector3d::Zero(), sum_m = Eigen::Vector3d::Zero();
       for (int i = 0; i < 4; ++i) {
         const Eigen::Vector3d df = f[i] - before[i];
@@ -120,9 +119,8 @@ TEST(WrenchDistribution, NoStanceFootChangesNothing) {
   const auto r = quadruped_levers();
   const std::array<bool, kMaxWbikLegs> stance{};
   auto f = standing_forces(100);
-  const WrenchDistributionResult res =
-      distribute_wrench(Eigen::Vector3d(10, 0, 0), Eigen::Vector3d(0, 0, 1), r, stance, 4,
-                        exact(), f);
+  const WrenchDistributionResult res = distribute_wrench(
+      Eigen::Vector3d(10, 0, 0), Eigen::Vector3d(0, 0, 1), r, stance, 4, exact(), f);
   EXPECT_EQ(res.feet, 0);
   EXPECT_EQ(res.force_world.norm(), 0.0);
   for (int i = 0; i < 4; ++i) EXPECT_EQ(f[i], Eigen::Vector3d(0, 0, 100));
