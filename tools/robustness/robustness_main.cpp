@@ -57,6 +57,7 @@ int main(int argc, char** argv) {
     doc["walk_s"] = o.walk.walk_s;
     doc["seed"] = o.seed;
     doc["cell_list"] = o.cells;
+    doc["closed_loop_scheme"] = cfg.get<std::string>("reference.closed_loop_scheme");
     doc["closed_loop_channels"] = cfg.get<std::string>("reference.closed_loop_channels");
     doc["closed_loop_gain"] = setup.ctrl_params.closed_loop_gain;
     const fs::path json = setup.out_dir / "robustness.json";
