@@ -141,6 +141,12 @@ void Controller::set_archive(const archive_t& archive) {
     cycles_ = std::make_unique<CycleLibrary>(world_->runner(), archive, setup.rules.steps, o);
   }
   status_.archive_id = archive.archive_id;
+  if (params_.tracking.swing_frame_by_gait) {
+    // Measured (docs/results.md, "Closed loop that tracks the plan"): the jump lands only with
+    // its swing targets moved by the whole trunk error; the trot falls with any of it.
+    tracker_.set_swing_frame(archive.gait == "jump" ? PlanTrackingParams::SwingFrame::full
+                                                    : PlanTrackingParams::SwingFrame::none);
+  }
 }
 
 int Controller::cell_for_heading(double heading_rad) const {

@@ -71,9 +71,13 @@ void add_controller_options(po::options_description& o) {
       "track scheme: swing footholds move by this times (p_meas - p_plan)")(
       "track.max_foothold_shift_m", po::value<double>()->default_value(0.15),
       "m, track scheme: bound of the foothold correction")(
-      "track.swing_from_measured", po::value<bool>()->default_value(true),
-      "track scheme: swing targets expressed from the measured trunk (the foot lands where "
-      "asked in the world)")(
+      "track.swing_from_measured", po::value<std::string>()->default_value("auto"),
+      "track scheme: swing targets expressed from the measured trunk, so that the foot lands "
+      "where asked in the world: none, position (the trunk's position error), yaw (position "
+      "and yaw), full (the whole pose) or auto (by the archive's gait: full for jump, none "
+      "otherwise; the measured best)")(
+      "track.swing_from_measured_gain", po::value<double>()->default_value(1.0),
+      "track scheme: fraction of the move of track.swing_from_measured (0 to 1)")(
       "track.stance_targets", po::value<std::string>()->default_value("plan"),
       "track scheme: a stance foot's target after touch-down: plan (the plan's foothold), "
       "measured_feet (where the foot stands: the springs pull the trunk to the plan), "
@@ -231,7 +235,20 @@ ControllerParams controller_params(const Config& c, const RobotModel& robot,
   tr.foothold_velocity_gain_s = c.get_in_range<double>("track.foothold_velocity_gain_s", 0.0, 10.0);
   tr.foothold_position_gain = c.get_in_range<double>("track.foothold_position_gain", -10.0, 10.0);
   tr.max_foothold_shift_m = c.get_in_range<double>("track.max_foothold_shift_m", 0.0, 1.0);
-  tr.swing_from_measured = c.get<bool>("track.swing_from_measured");
+  const std::string sf = c.get<std::string>("track.swing_from_measured");
+  if (sf == "none")
+    tr.swing_from_measured = PlanTrackingParams::SwingFrame::none;
+  else if (sf == "position")
+    tr.swing_from_measured = PlanTrackingParams::SwingFrame::position;
+  else if (sf == "yaw")
+    tr.swing_from_measured = PlanTrackingParams::SwingFrame::yaw;
+  else if (sf == "full")
+    tr.swing_from_measured = PlanTrackingParams::SwingFrame::full;
+  else if (sf == "auto")
+    tr.swing_frame_by_gait = true;
+  else
+    c.fail("track.swing_from_measured", "must be none, position, yaw, full or auto");
+  tr.swing_from_measured_gain = c.get_in_range<double>("track.swing_from_measured_gain", 0.0, 1.0);
   const std::string st = c.get<std::string>("track.stance_targets");
   if (st == "plan")
     tr.stance_targets = PlanTrackingParams::StanceTargets::plan;

@@ -1,6 +1,7 @@
 #include "controller/plan_tracking.h"
 
 #include <algorithm>
+#include <cmath>
 
 namespace evoloco {
 
@@ -72,15 +73,22 @@ void PlanTracker::update(double t_s, const ReferenceSample& plan, const Measured
   if (shift.norm() > p.max_foothold_shift_m) shift *= p.max_foothold_shift_m / shift.norm();
   // World point -> where the IK (from the plan's trunk) must put the foot so that, on the
   // measured trunk, it is there.
-  const Eigen::Matrix3d R_pm = R_p * R_m.transpose();
+  using SwingFrame = PlanTrackingParams::SwingFrame;
+  Eigen::Matrix3d R_pm = Eigen::Matrix3d::Identity();
+  if (p.swing_from_measured == SwingFrame::full) R_pm = R_p * R_m.transpose();
+  if (p.swing_from_measured == SwingFrame::yaw) {
+    const double dyaw = std::atan2(R_p(1, 0), R_p(0, 0)) - std::atan2(R_m(1, 0), R_m(0, 0));
+    R_pm = Eigen::AngleAxisd(dyaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  }
   const bool from_measured_base =
       p.stance_targets == PlanTrackingParams::StanceTargets::measured_base;
   for (int i = 0; i < num_feet_; ++i) {
     const Eigen::Vector3d& foot = plan.foot_pos_world[i];
     if (!plan.stance[i]) {
       Eigen::Vector3d correction = shift;
-      if (p.swing_from_measured && !from_measured_base) {
-        correction = R_pm * (foot + shift - m.pos_world) + plan.base_pos_world - foot;
+      if (p.swing_from_measured != SwingFrame::none && !from_measured_base) {
+        correction += p.swing_from_measured_gain *
+                      (R_pm * (foot + shift - m.pos_world) + plan.base_pos_world - foot - shift);
       }
       const double b = smooth_step(swing_progress[i]);
       offset_[i] = (1 - b) * liftoff_offset_[i] + b * correction;

@@ -35,7 +35,14 @@ struct PlanTrackingParams {
   double max_foothold_shift_m = 0.15;
   /// Swing targets expressed from the measured trunk: the IK places the leg from the plan's
   /// trunk, so the foot lands off by the trunk's error unless its target is moved by it.
-  bool swing_from_measured = false;
+  /// none: not moved; position: by the trunk's position error; yaw: position and yaw error;
+  /// full: by the whole pose error (roll and pitch too).
+  enum class SwingFrame { none, position, yaw, full };
+  SwingFrame swing_from_measured = SwingFrame::none;
+  /// The controller chooses swing_from_measured by the archive's gait: full for jump, none for
+  /// the others (track.swing_from_measured auto; the measured best, docs/results.md).
+  bool swing_frame_by_gait = false;
+  double swing_from_measured_gain = 1.0;  ///< fraction of that move (0: none, 1: all)
   /// What a stance foot's target becomes after touch-down: plan (the plan's foothold, as open
   /// loop), measured_feet (where the foot stands: the joint springs then pull the trunk to the
   /// plan's pose over the real footholds), measured_base (the legs' targets from the measured
@@ -80,6 +87,9 @@ class PlanTracker {
   const Eigen::Vector3d& asked_force_world() const { return asked_force_; }
   const Eigen::Vector3d& asked_moment_world() const { return asked_moment_; }
   const PlanTrackingParams& params() const { return params_; }
+  void set_swing_frame(PlanTrackingParams::SwingFrame frame) {
+    params_.swing_from_measured = frame;
+  }
 
  private:
   PlanTrackingParams params_;

@@ -140,7 +140,7 @@ TEST(Controller, ClosedLoopOnTheHeightKeepsTheTrunkUp) {
   tracking.closed_loop_scheme = ControllerParams::ClosedLoopScheme::track;
   tracking.tracking.kp_position_per_s2 = tracking.tracking.kp_orientation_per_s2 = 100;
   tracking.tracking.kd_position_per_s = tracking.tracking.kd_orientation_per_s = 20;
-  tracking.tracking.swing_from_measured = true;
+  tracking.tracking.swing_from_measured = PlanTrackingParams::SwingFrame::full;
   const double open_lowest = lowest_height_walking(open);
   const double closed_lowest = lowest_height_walking(closed);
   const double tracking_lowest = lowest_height_walking(tracking);
