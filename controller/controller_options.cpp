@@ -35,8 +35,9 @@ void add_controller_options(po::options_description& o) {
       "wbik.velocity_limit_scale", po::value<double>()->default_value(1.0),
       "fraction of the URDF velocity limits the IK may use")(
       "reference.swing_clearance", po::value<double>()->default_value(0.15), "m, swing apex")(
-      "reference.closed_loop", po::value<bool>()->default_value(false),
-      "re-synchronise the SRBD state with the measured base every SRBD step")(
+      "reference.closed_loop", po::value<bool>()->default_value(true),
+      "closed loop on the measured base (reference.closed_loop_scheme: track, the default, "
+      "holds the robot on the policy's open-loop plan; resync re-synchronises the SRBD)")(
       "reference.closed_loop_gain", po::value<double>()->default_value(1.0),
       "closed loop: fraction (0, 1] of the way to the measured state per SRBD step")(
       "reference.closed_loop_channels", po::value<std::string>()->default_value("all"),
