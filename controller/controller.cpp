@@ -133,6 +133,7 @@ void Controller::set_archive(const archive_t& archive) {
   nominal_ =
       std::make_unique<SrbdReference>(world_->runner(), srbd_.com_body, params_.swing_clearance_m);
   cycles_.reset();
+  long_walk_gait_ = gait_listed(params_.drive.long_walk_gaits, archive.gait);
   if (params_.drive.continuous) {
     CycleLibraryOptions o;
     o.skip_start_s = params_.drive.skip_start_s;
@@ -513,6 +514,7 @@ void Controller::start_walk(const robot_state_t& s, int cell) {
   walk_time_s_ = 0;
   heading_since_s_ = 0;
   hold_correction_rad_ = 0;
+  hold_yaw_rad_ = yaw_of(measured.rot_world);
   path_.clear();
   path_decimation_ = 0;
   switch_to_cell_.reset();
@@ -696,9 +698,24 @@ void Controller::on_cycle_boundary(const robot_state_t&, const MeasuredBase& mea
   int next = walk_entry_ + n;
   if (next > cycles_->last(cell)) next = cycles_->loop_start(cell);
   int to_cell = cell, to_cycle = next;
-  const SrbdState& current = reference_->current_state();
+  SrbdState current = reference_->current_state();
+  // A long walk on one heading: the robot's own state is matched and the speed is capped (the
+  // policies speed up over their episodes; at their final speeds few cycles match the robot).
+  const bool long_walk = drive_ != Drive::cell && long_walk_gait_ &&
+                         p.match == DriveParams::Match::robot &&
+                         walk_time_s_ - heading_since_s_ >= p.match_robot_after_s;
+  if (long_walk) {
+    SrbdState ref_world = current;
+    ref_world.R_world_body = reference_->to_world(current.R_world_body);
+    for (int i = 0; i < current.num_feet; ++i)
+      ref_world.feet[i].position_world = reference_->to_world(current.feet[i].position_world);
+    current = measured_state(ref_world, measured.pos_world + measured.rot_world * srbd_.com_body,
+                             measured.rot_world, measured.linvel_world, measured.angvel_body,
+                             measured.foot_pos_world, cycles_->cycle_steps());
+  }
   const bool settled = walk_time_s_ + 0.5 * params_.dt_s >= p.skip_start_s;
   const bool from_reference = p.resync == DriveParams::Resync::none;
+  double yaw_offset = 0;
   if (drive_ == Drive::cell) {
     if (switch_to_cell_ && settled) {
       const int j =
@@ -711,7 +728,8 @@ void Controller::on_cycle_boundary(const robot_state_t&, const MeasuredBase& mea
     double target = asked_heading_rad_;
     if (drive_ == Drive::go_to) target = std::atan2(goal_.y() - trunk.y(), goal_.x() - trunk.x());
     double walked = 0;
-    if (path_.direction(p.hold_window_s, heading_since_s_, 0.03, walked)) {
+    // Windows reaching back into the turn to a new heading would wind the correction up.
+    if (path_.direction(p.hold_window_s, heading_since_s_ + p.turn_settle_s, 0.03, walked)) {
       status_.walked_heading_rad = walked;
       const double e = wrap_angle(target - walked);
       // Integrate only while the cycles played could walk the corrected direction (no wind-up
@@ -727,26 +745,41 @@ void Controller::on_cycle_boundary(const robot_state_t&, const MeasuredBase& mea
     const double goal_yaw = drive_ == Drive::go_to && has_goal_yaw_
                                 ? goal_yaw_rad_
                                 : std::numeric_limits<double>::quiet_NaN();
+    // Steer the yaw: the next cycle is placed turned towards the yaw to hold (the goal's final
+    // yaw, else the walk's start yaw), at most yaw_steer per cycle; the robot tracks it.
+    const double steer_to = std::isfinite(goal_yaw) ? goal_yaw : hold_yaw_rad_;
+    yaw_offset = std::clamp(wrap_angle(steer_to - yaw), -p.yaw_steer_rad, p.yaw_steer_rad);
+    yaw = wrap_angle(yaw + yaw_offset);
+    DriveParams q = p;
+    if (!long_walk) q.speed_cap_mps = 0;
     const CycleChoice c = choose_cycle(*cycles_, current, cell, next, yaw,
-                                       wrap_angle(target + hold_correction_rad_), goal_yaw, p);
+                                       wrap_angle(target + hold_correction_rad_), goal_yaw,
+                                       hold_yaw_rad_, q);
     if (c.cell >= 0) to_cell = c.cell, to_cycle = c.cycle;
+    const double previous_prediction_rad = last_predicted_dir_rad_;
     last_predicted_dir_rad_ = c.predicted_dir_rad;
     last_target_rad_ = wrap_angle(target + hold_correction_rad_);
     static const bool debug = std::getenv("EVOLOCO_DRIVE_DEBUG") != nullptr;
     if (debug) {
+      double last_cycle = 0;
+      path_.direction(cycles_->cycle_s(), 0, 0.0, last_cycle);
+      std::fprintf(stderr, "drive last cycle walked %.0f (predicted %.0f) speed %.2f\n",
+                   last_cycle * 57.3, previous_prediction_rad * 57.3,
+                   measured.linvel_world.head<2>().norm());
       std::fprintf(stderr,
                    "drive t %.2f yaw %.0f target %.0f corr %.0f walked %.0f -> cell %d cycle %d "
-                   "pred %.0f cost %.2f (own %d/%d)\n",
+                   "pred %.0f cost %.2f (own %d/%d) dyaw %.1f\n",
                    walk_time_s_, yaw * 57.3, target * 57.3, hold_correction_rad_ * 57.3,
                    status_.walked_heading_rad * 57.3, c.cell, c.cycle, c.predicted_dir_rad * 57.3,
-                   c.cost, cell, next);
+                   c.cost, cell, next,
+                   c.cell >= 0 ? cycles_->cycles(c.cell)[c.cycle].yaw_change_rad * 57.3 : 0.0);
     }
   }
-  restart_cycle(to_cell, to_cycle, measured, from_reference);
+  restart_cycle(to_cell, to_cycle, measured, from_reference, yaw_offset);
 }
 
 void Controller::restart_cycle(int cell, int cycle, const MeasuredBase& measured,
-                               bool from_reference) {
+                               bool from_reference, double yaw_offset_rad) {
   SrbdState e = cycles_->cycles(cell)[cycle].start;
   Eigen::Vector3d p_world;
   double yaw_world;
@@ -758,6 +791,18 @@ void Controller::restart_cycle(int cell, int cycle, const MeasuredBase& measured
     p_world = measured.pos_world + measured.rot_world * srbd_.com_body;
     yaw_world = yaw_of(measured.rot_world);
   }
+  if (yaw_offset_rad != 0 && params_.drive.resync != DriveParams::Resync::robot_feet) {
+    // Steer only the trunk: the stance feet and the velocity stay where they are in the world
+    // (turning them with the trunk would make the feet drag the trunk the other way).
+    const Eigen::Matrix3d back = rz(-yaw_offset_rad);
+    for (int i = 0; i < e.num_feet; ++i) {
+      FootState& f = e.feet[i];
+      if (!f.stance && f.phase % cycles_->cycle_steps() != 0) continue;  // in the air
+      f.position_world = e.p_world + back * (f.position_world - e.p_world);
+    }
+    e.v_world = back * e.v_world;
+  }
+  yaw_world += yaw_offset_rad;  // the heading hold steering the yaw
   const double anchor_yaw = wrap_angle(yaw_world - heading_yaw(e.R_world_body));
   const Eigen::Matrix3d Ra = rz(anchor_yaw);
   const Eigen::Vector3d anchor = Eigen::Vector3d(p_world.x(), p_world.y(), 0) -

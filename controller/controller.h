@@ -127,7 +127,8 @@ class Controller {
   int start_cell_for(double heading_world_rad) const;
   // Continuous walks: the next gait cycle at a boundary, placed per drive.resync.
   void on_cycle_boundary(const robot_state_t& state, const MeasuredBase& measured);
-  void restart_cycle(int cell, int cycle, const MeasuredBase& measured, bool from_reference);
+  void restart_cycle(int cell, int cycle, const MeasuredBase& measured, bool from_reference,
+                     double yaw_offset_rad = 0);
   void drive_tick(const robot_state_t& state);
   void finish_goal(int8_t goal_state, const std::string& text);
 
@@ -157,6 +158,8 @@ class Controller {
   double asked_heading_rad_ = 0;
   double hold_correction_rad_ = 0;                             // accumulated heading correction
   double last_predicted_dir_rad_ = 0, last_target_rad_ = 1e9;  // the last choice
+  bool long_walk_gait_ = false;  // the archive's gait is in drive.long_walk_gaits
+  double hold_yaw_rad_ = 0;     // the yaw the walk started with (drive.yaw_hold_weight)
   double heading_since_s_ = 0;  // walk time when the asked heading last changed much
   double walk_time_s_ = 0;      // s since the walk started
   Eigen::Vector2d goal_ = Eigen::Vector2d::Zero();

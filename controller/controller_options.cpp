@@ -75,12 +75,32 @@ void add_controller_options(po::options_description& o) {
       "goto with a final yaw: cost per rad of yaw error, against heading error")(
       "drive.skip_start_s", po::value<double>()->default_value(1.0),
       "s, a walk's start transient: no cell switch before")(
-      "drive.speed_cap", po::value<double>()->default_value(0.0),
+      "drive.speed_cap", po::value<double>()->default_value(0.5),
       "m/s, heading hold: cycles ending faster cost drive.speed_weight_deg per m/s over it (0: "
       "no cap)")("drive.speed_weight_deg", po::value<double>()->default_value(57.3),
                  "deg of heading error one m/s over drive.speed_cap costs")(
       "drive.max_play_s", po::value<double>()->default_value(0.0),
       "s, cycles starting later in a policy's episode are not played (0: up to its end)")(
+      "drive.match", po::value<std::string>()->default_value("robot"),
+      "state a cycle's start must match at a boundary: reference (the SRBD reference's) or robot "
+      "(the measured robot's velocity, yaw rate, tilt and feet)")(
+      "drive.turn_settle_s", po::value<double>()->default_value(0.8),
+      "s, after a new heading the hold measures the walked direction only from this late (the "
+      "turn would wind its correction up)")(
+      "drive.yaw_hold_weight_deg", po::value<double>()->default_value(0.0),
+      "deg of heading error one rad of yaw off the walk's start yaw costs, after a cycle (keeps "
+      "the yaw, so the same cycles go on matching)")(
+      "drive.yaw_steer_deg", po::value<double>()->default_value(0.0),
+      "deg per cycle, holding a heading: each cycle is placed turned towards the yaw to hold (a "
+      "goto's final yaw, else the walk's start yaw) by up to this")(
+      "drive.match_robot_after_s", po::value<double>()->default_value(7.0),
+      "s, drive.match robot: the reference's state is matched for this long after a new heading "
+      "(the turn), the robot's after")(
+      "drive.long_walk_gaits", po::value<std::string>()->default_value("trot"),
+      "archive gaits (space-separated) for which drive.match robot and drive.speed_cap are used, "
+      "drive.match_robot_after_s after a new heading; others match the reference, uncapped")(
+      "drive.yaw_change_weight_deg", po::value<double>()->default_value(0.0),
+      "deg of heading error one rad of a cycle's yaw change costs (keeps the yaw steady)")(
       "faults.max_tilt", po::value<double>()->default_value(0.8), "rad, trunk tilt -> damping")(
       "faults.min_height", po::value<double>()->default_value(0.2), "m, trunk height -> damping");
 }
@@ -204,6 +224,21 @@ ControllerParams controller_params(const Config& c, const RobotModel& robot,
   d.max_play_s = c.get_in_range<double>("drive.max_play_s", 0.0, 3600.0);
   d.speed_cap_mps = c.get_in_range<double>("drive.speed_cap", 0.0, 10.0);
   d.speed_weight_rad = kDeg * c.get_in_range<double>("drive.speed_weight_deg", 0.0, 1e6);
+  const std::string match = c.get<std::string>("drive.match");
+  if (match == "reference") {
+    d.match = DriveParams::Match::reference;
+  } else if (match == "robot") {
+    d.match = DriveParams::Match::robot;
+  } else {
+    c.fail("drive.match", "must be reference or robot");
+  }
+  d.yaw_hold_weight_rad = kDeg * c.get_in_range<double>("drive.yaw_hold_weight_deg", 0.0, 1e6);
+  d.yaw_steer_rad = kDeg * c.get_in_range<double>("drive.yaw_steer_deg", 0.0, 90.0);
+  d.match_robot_after_s = c.get_in_range<double>("drive.match_robot_after_s", 0.0, 3600.0);
+  d.long_walk_gaits = c.get<std::string>("drive.long_walk_gaits");
+  d.turn_settle_s = c.get_in_range<double>("drive.turn_settle_s", 0.0, 60.0);
+  d.yaw_change_weight_rad =
+      kDeg * c.get_in_range<double>("drive.yaw_change_weight_deg", 0.0, 1e6);
   p.max_tilt_rad = c.get_in_range<double>("faults.max_tilt", 0.01, 3.2);
   p.min_base_height_m = c.get_in_range<double>("faults.min_height", -10.0, 10.0);
   return p;

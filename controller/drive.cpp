@@ -1,10 +1,19 @@
 #include "controller/drive.h"
 
 #include <limits>
+#include <sstream>
 
 #include "core/srbd/descriptor.h"
 
 namespace evoloco {
+
+bool gait_listed(const std::string& gaits, const std::string& gait) {
+  std::istringstream words(gaits);
+  std::string w;
+  while (words >> w)
+    if (w == gait) return true;
+  return false;
+}
 
 void PathWindow::add(double t_s, double x, double y) {
   ring_[head_] = {t_s, x, y};
@@ -30,6 +39,24 @@ bool PathWindow::direction(double window_s, double since_s, double min_m, double
   return false;
 }
 
+SrbdState measured_state(const SrbdState& reference_world, const Eigen::Vector3d& com_world,
+                         const Eigen::Matrix3d& rot_world, const Eigen::Vector3d& linvel_world,
+                         const Eigen::Vector3d& angvel_body,
+                         const std::array<Eigen::Vector3d, kMaxFeet>& foot_pos_world,
+                         int cycle_steps) {
+  SrbdState s = reference_world;
+  s.p_world = com_world;
+  s.R_world_body = rot_world;
+  s.v_world = linvel_world;
+  s.omega_body = angvel_body;
+  for (int i = 0; i < s.num_feet; ++i) {
+    FootState& f = s.feet[i];
+    if (!f.stance && f.phase % cycle_steps != 0) continue;  // in the air: its lift-off point
+    f.position_world = foot_pos_world[i];
+  }
+  return s;
+}
+
 int best_entry(const CycleLibrary& library, int cell, const SrbdState& current, double max_mismatch,
                double* mismatch_out) {
   const auto& cycles = library.cycles(cell);
@@ -45,7 +72,7 @@ int best_entry(const CycleLibrary& library, int cell, const SrbdState& current, 
 
 CycleChoice choose_cycle(const CycleLibrary& library, const SrbdState& current, int own_cell,
                          int own_next, double yaw_world, double target_dir_rad, double goal_yaw,
-                         const DriveParams& p) {
+                         double hold_yaw, const DriveParams& p) {
   CycleChoice best;
   best.cost = std::numeric_limits<double>::infinity();
   const auto consider = [&](int cell, int j, double mismatch, double penalty) {
@@ -61,8 +88,12 @@ CycleChoice choose_cycle(const CycleLibrary& library, const SrbdState& current, 
     if (p.speed_cap_mps > 0) {
       cost += p.speed_weight_rad * std::max(0.0, g.end_speed_mps - p.speed_cap_mps);
     }
+    cost += p.yaw_change_weight_rad * std::abs(g.yaw_change_rad);
     if (std::isfinite(goal_yaw)) {
       cost += p.goto_yaw_weight * std::abs(wrap_angle(yaw_world + g.yaw_change_rad - goal_yaw));
+    } else if (std::isfinite(hold_yaw)) {
+      cost +=
+          p.yaw_hold_weight_rad * std::abs(wrap_angle(yaw_world + g.yaw_change_rad - hold_yaw));
     }
     if (cost < best.cost) best = {cell, j, dir, cost};
   };

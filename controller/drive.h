@@ -9,6 +9,7 @@
 
 #include <array>
 #include <cmath>
+#include <string>
 
 #include "controller/cycle_library.h"
 
@@ -34,10 +35,38 @@ struct DriveParams {
   double goto_no_progress_s = 8.0;       ///< goto: unreachable after this long without progress
   double goto_yaw_weight = 0.3;          ///< goto with a final yaw: cost per rad of yaw error
   double skip_start_s = 1.0;             ///< a walk's start transient: no switch before
-  double speed_cap_mps = 0;  ///< cycles ending faster cost speed_weight per m/s over it (0: none)
+  double speed_cap_mps = 0.5;  ///< cycles ending faster cost speed_weight per m/s over it (0: none)
   double speed_weight_rad = 1.0;
   double max_play_s = 0;  ///< cycles of a policy past this are not played (0: all)
+  /// The state the next cycle's start must match: the reference's SRBD state at the boundary
+  /// (reference) or the measured robot's (robot: its velocity, yaw rate, tilt and feet).
+  enum class Match { reference, robot };
+  Match match = Match::robot;
+  double match_robot_after_s = 7.0;  ///< match robot: only this long after a new heading
+  /// Archive gaits (space-separated) the long-walk mode (match robot and the speed cap, after
+  /// match_robot_after_s) is used for; others always match the reference and have no cap.
+  std::string long_walk_gaits = "trot";
+  double turn_settle_s = 0.8;  ///< after a new heading, the hold measures windows from this late
+  double yaw_change_weight_rad = 0;
+  /// Cost per rad the yaw after a cycle is off the yaw the walk started with: a steady yaw keeps
+  /// the robot's velocity in its own frame steady, so the same cycles go on matching it.
+  double yaw_hold_weight_rad = 0;
+  /// Holding a heading, each cycle is placed up to this much turned towards the yaw to hold
+  /// (a goto's final yaw, else the walk's start yaw): the robot tracks the turned reference.
+  double yaw_steer_rad = 0;  ///< cost per rad a cycle turns the yaw (keeps it steady)
 };
+
+/// The measured robot as an SRBD state in the world frame, for CycleLibrary::mismatch:
+/// `reference_world` (the reference's state at the boundary, in the world frame) with the
+/// measured COM, attitude, velocities and the measured contact points of its stance feet.
+SrbdState measured_state(const SrbdState& reference_world, const Eigen::Vector3d& com_world,
+                         const Eigen::Matrix3d& rot_world, const Eigen::Vector3d& linvel_world,
+                         const Eigen::Vector3d& angvel_body,
+                         const std::array<Eigen::Vector3d, kMaxFeet>& foot_pos_world,
+                         int cycle_steps);
+
+/// Whether `gait` is one of the space-separated names in `gaits`.
+bool gait_listed(const std::string& gaits, const std::string& gait);
 
 /// The robot's trunk path, sampled at a fixed rate, in a fixed ring (no allocation).
 class PathWindow {
@@ -68,10 +97,11 @@ struct CycleChoice {
 /// The cycle of `library` that best walks towards target_dir_rad (world) from `current` (the
 /// SRBD state at the boundary) with the robot's yaw `yaw_world`: the cell's own next cycle
 /// (`own_cell`, `own_next`; -1: none) or the best-matching cycle of another cell. With a finite
-/// goal_yaw, cycles turning towards it are preferred. cell -1 when nothing can be entered.
+/// goal_yaw, cycles turning towards it are preferred (goto_yaw_weight); else, with a finite
+/// hold_yaw, cycles turning towards that (yaw_hold_weight). cell -1 when nothing can be entered.
 CycleChoice choose_cycle(const CycleLibrary& library, const SrbdState& current, int own_cell,
                          int own_next, double yaw_world, double target_dir_rad, double goal_yaw,
-                         const DriveParams& params);
+                         double hold_yaw, const DriveParams& params);
 
 /// Best-matching entry (cycle index) of `cell` for `current`, -1 when none within max_mismatch.
 int best_entry(const CycleLibrary& library, int cell, const SrbdState& current, double max_mismatch,

@@ -183,6 +183,12 @@ MissionResult run_mission(MissionRobot& robot, const std::vector<PlanStep>& plan
       }
       const Eigen::Vector3d p = robot.trunk_world();
       result.goal_error_m = std::hypot(p.x() - step.x, p.y() - step.y);
+      const double yaw = robot.trunk_yaw_rad();
+      seg.final_yaw_deg = yaw * 180 / kPi;
+      if (step.yaw_deg) {
+        seg.goal_yaw_error_deg =
+            std::abs(std::remainder(yaw - *step.yaw_deg * kPi / 180, 2 * kPi)) * 180 / kPi;
+      }
       const int8_t g = robot.goal_state();
       seg.note = g == controller_status_t::GOAL_REACHED       ? "reached"
                  : g == controller_status_t::GOAL_UNREACHABLE ? robot.status_text()
@@ -361,6 +367,10 @@ void write_mission(const std::string& dir, const MissionResult& r, const std::st
                     {"duration_s", s.duration_s},
                     {"fell", s.fell},
                     {"note", s.note}});
+    if (s.final_yaw_deg) {
+      segs.back()["final_yaw_deg"] = *s.final_yaw_deg;
+      segs.back()["goal_yaw_error_deg"] = opt(s.goal_yaw_error_deg);
+    }
   }
   j["segments"] = segs;
   const fs::path json = fs::path(dir) / "mission.json";

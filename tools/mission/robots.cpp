@@ -38,6 +38,11 @@ Eigen::Vector3d InProcessRobot::trunk_world() const {
   return base_pose_of(sim_.true_state()).pos_world;
 }
 
+double InProcessRobot::trunk_yaw_rad() const {
+  const Eigen::Matrix3d R = base_pose_of(sim_.true_state()).rot_world;
+  return std::atan2(R(1, 0), R(0, 0));
+}
+
 std::string InProcessRobot::status_text() const {
   const controller_status_t& s = ctrl_.status();
   if (!s.refusal_text.empty()) return s.refusal_text;
@@ -108,6 +113,13 @@ bool LiveRobot::advance(double dt_s) {
 
 Eigen::Vector3d LiveRobot::trunk_world() const {
   return {state_.base_pos_world[0], state_.base_pos_world[1], state_.base_pos_world[2]};
+}
+
+double LiveRobot::trunk_yaw_rad() const {
+  const Eigen::Quaterniond q(state_.base_quat_world[0], state_.base_quat_world[1],
+                             state_.base_quat_world[2], state_.base_quat_world[3]);
+  const Eigen::Matrix3d R = q.toRotationMatrix();
+  return std::atan2(R(1, 0), R(0, 0));
 }
 
 std::string LiveRobot::status_text() const {

@@ -22,6 +22,7 @@ class InProcessRobot : public MissionRobot {
   bool advance(double dt_s) override;
   double time_s() const override { return ticks_ * dt_s_; }
   Eigen::Vector3d trunk_world() const override;
+  double trunk_yaw_rad() const override;
   int8_t mode() const override { return ctrl_.mode(); }
   int8_t goal_state() const override { return ctrl_.status().goal_state; }
   bool fallen() const override { return sim_.fallen(); }
@@ -48,6 +49,7 @@ class LiveRobot : public MissionRobot {
   bool advance(double dt_s) override;
   double time_s() const override { return time_s_; }
   Eigen::Vector3d trunk_world() const override;
+  double trunk_yaw_rad() const override;
   int8_t mode() const override { return status_.mode; }
   int8_t goal_state() const override { return status_.goal_state; }
   bool fallen() const override { return (state_.flags & robot_state_t::FLAG_FALLEN) != 0; }
