@@ -752,9 +752,9 @@ void Controller::on_cycle_boundary(const robot_state_t&, const MeasuredBase& mea
     yaw = wrap_angle(yaw + yaw_offset);
     DriveParams q = p;
     if (!long_walk) q.speed_cap_mps = 0;
-    const CycleChoice c = choose_cycle(*cycles_, current, cell, next, yaw,
-                                       wrap_angle(target + hold_correction_rad_), goal_yaw,
-                                       hold_yaw_rad_, q);
+    const CycleChoice c =
+        choose_cycle(*cycles_, current, cell, next, yaw, wrap_angle(target + hold_correction_rad_),
+                     goal_yaw, hold_yaw_rad_, q);
     if (c.cell >= 0) to_cell = c.cell, to_cycle = c.cycle;
     const double previous_prediction_rad = last_predicted_dir_rad_;
     last_predicted_dir_rad_ = c.predicted_dir_rad;

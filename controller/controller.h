@@ -147,7 +147,7 @@ class Controller {
   static constexpr int kMaxClosedLoopLag = 64;
   std::array<MeasuredBase, kMaxClosedLoopLag + 1> measured_ring_;
   int64_t walk_ticks_ = 0;
-  std::unique_ptr<CycleLibrary> cycles_;    // continuous walks
+  std::unique_ptr<CycleLibrary> cycles_;  // continuous walks
 
   // Driving: what the walk is for. cell: one cell (looped); heading: hold asked_heading_;
   // go_to: walk to goal_, then stop.
@@ -159,9 +159,9 @@ class Controller {
   double hold_correction_rad_ = 0;                             // accumulated heading correction
   double last_predicted_dir_rad_ = 0, last_target_rad_ = 1e9;  // the last choice
   bool long_walk_gait_ = false;  // the archive's gait is in drive.long_walk_gaits
-  double hold_yaw_rad_ = 0;     // the yaw the walk started with (drive.yaw_hold_weight)
-  double heading_since_s_ = 0;  // walk time when the asked heading last changed much
-  double walk_time_s_ = 0;      // s since the walk started
+  double hold_yaw_rad_ = 0;      // the yaw the walk started with (drive.yaw_hold_weight)
+  double heading_since_s_ = 0;   // walk time when the asked heading last changed much
+  double walk_time_s_ = 0;       // s since the walk started
   Eigen::Vector2d goal_ = Eigen::Vector2d::Zero();
   bool has_goal_yaw_ = false;
   double goal_yaw_rad_ = 0;

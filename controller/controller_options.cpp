@@ -237,8 +237,7 @@ ControllerParams controller_params(const Config& c, const RobotModel& robot,
   d.match_robot_after_s = c.get_in_range<double>("drive.match_robot_after_s", 0.0, 3600.0);
   d.long_walk_gaits = c.get<std::string>("drive.long_walk_gaits");
   d.turn_settle_s = c.get_in_range<double>("drive.turn_settle_s", 0.0, 60.0);
-  d.yaw_change_weight_rad =
-      kDeg * c.get_in_range<double>("drive.yaw_change_weight_deg", 0.0, 1e6);
+  d.yaw_change_weight_rad = kDeg * c.get_in_range<double>("drive.yaw_change_weight_deg", 0.0, 1e6);
   p.max_tilt_rad = c.get_in_range<double>("faults.max_tilt", 0.01, 3.2);
   p.min_base_height_m = c.get_in_range<double>("faults.min_height", -10.0, 10.0);
   return p;

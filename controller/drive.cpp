@@ -92,8 +92,7 @@ CycleChoice choose_cycle(const CycleLibrary& library, const SrbdState& current, 
     if (std::isfinite(goal_yaw)) {
       cost += p.goto_yaw_weight * std::abs(wrap_angle(yaw_world + g.yaw_change_rad - goal_yaw));
     } else if (std::isfinite(hold_yaw)) {
-      cost +=
-          p.yaw_hold_weight_rad * std::abs(wrap_angle(yaw_world + g.yaw_change_rad - hold_yaw));
+      cost += p.yaw_hold_weight_rad * std::abs(wrap_angle(yaw_world + g.yaw_change_rad - hold_yaw));
     }
     if (cost < best.cost) best = {cell, j, dir, cost};
   };

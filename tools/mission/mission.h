@@ -37,7 +37,7 @@ class MissionRobot {
   virtual bool advance(double dt_s) = 0;
   virtual double time_s() const = 0;
   virtual Eigen::Vector3d trunk_world() const = 0;
-  virtual double trunk_yaw_rad() const = 0;  ///< heading of the trunk, world
+  virtual double trunk_yaw_rad() const = 0;     ///< heading of the trunk, world
   virtual int8_t mode() const = 0;              ///< controller_status_t::MODE_*
   virtual int8_t goal_state() const = 0;        ///< controller_status_t::GOAL_*
   virtual bool fallen() const = 0;              ///< the robot fell (not a damped sit-down)
