@@ -77,7 +77,7 @@ void add_controller_options(po::options_description& o) {
       "s, a walk's start transient: no cell switch before")(
       "drive.speed_cap", po::value<double>()->default_value(0.5),
       "m/s, heading hold: cycles ending faster cost drive.speed_weight_deg per m/s over it (0: "
-      "no cap)")("drive.speed_weight_deg", po::value<double>()->default_value(57.3),
+      "no cap)")("drive.speed_weight_deg", po::value<double>()->default_value(115.0),
                  "deg of heading error one m/s over drive.speed_cap costs")(
       "drive.max_play_s", po::value<double>()->default_value(0.0),
       "s, cycles starting later in a policy's episode are not played (0: up to its end)")(

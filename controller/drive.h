@@ -36,7 +36,7 @@ struct DriveParams {
   double goto_yaw_weight = 0.3;          ///< goto with a final yaw: cost per rad of yaw error
   double skip_start_s = 1.0;             ///< a walk's start transient: no switch before
   double speed_cap_mps = 0.5;  ///< cycles ending faster cost speed_weight per m/s over it (0: none)
-  double speed_weight_rad = 1.0;
+  double speed_weight_rad = 2.0;
   double max_play_s = 0;  ///< cycles of a policy past this are not played (0: all)
   /// The state the next cycle's start must match: the reference's SRBD state at the boundary
   /// (reference) or the measured robot's (robot: its velocity, yaw rate, tilt and feet).
