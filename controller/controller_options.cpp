@@ -71,7 +71,7 @@ void add_controller_options(po::options_description& o) {
       "m, goto: reached when the robot stands this close")(
       "drive.goto_no_progress_s", po::value<double>()->default_value(8.0),
       "s, goto: unreachable (stop) after this long without getting 5 cm closer")(
-      "drive.goto_yaw_weight", po::value<double>()->default_value(0.3),
+      "drive.goto_yaw_weight", po::value<double>()->default_value(10.0),
       "goto with a final yaw: cost per rad of yaw error, against heading error")(
       "drive.skip_start_s", po::value<double>()->default_value(1.0),
       "s, a walk's start transient: no cell switch before")(

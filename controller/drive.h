@@ -33,7 +33,7 @@ struct DriveParams {
   double goto_stop_radius_m = 0.12;      ///< goto: stop when the trunk is this close
   double goto_tolerance_m = 0.25;        ///< goto: reached when it stands this close
   double goto_no_progress_s = 8.0;       ///< goto: unreachable after this long without progress
-  double goto_yaw_weight = 0.3;          ///< goto with a final yaw: cost per rad of yaw error
+  double goto_yaw_weight = 10.0;         ///< goto with a final yaw: cost per rad of yaw error
   double skip_start_s = 1.0;             ///< a walk's start transient: no switch before
   double speed_cap_mps = 0.5;  ///< cycles ending faster cost speed_weight per m/s over it (0: none)
   double speed_weight_rad = 2.0;

@@ -175,6 +175,31 @@ TEST(Mission, ShortPlanHoldsEveryTwoSecondWindowWithinTenDegrees) {
   EXPECT_FALSE(m.goal_error_m);
 }
 
+TEST(Mission, GotoWithAFinalYawTurnsTowardsIt) {
+  // The same goto with and without a final yaw of 90 deg: both reach the goal, the one with the
+  // yaw stops turned further towards it (the cycle choice prefers cycles turning the yaw there).
+  Rig s;
+  MissionOptions o;
+  o.progress = false;
+  InProcessRobot plain(*s.robot, s.sim, s.ctrl, evolved_archive());
+  const MissionResult a = run_mission(plain, parse_plan("goto 3 2"), o);
+  InProcessRobot with_yaw(*s.robot, s.sim, s.ctrl, evolved_archive());
+  const MissionResult b = run_mission(with_yaw, parse_plan("goto 3 2 90"), o);
+  ASSERT_FALSE(a.fell);
+  ASSERT_FALSE(b.fell);
+  ASSERT_TRUE(a.goal_error_m && b.goal_error_m);
+  ASSERT_TRUE(a.segments[0].final_yaw_deg && b.segments[0].final_yaw_deg);
+  ASSERT_TRUE(b.segments[0].goal_yaw_error_deg);
+  EXPECT_FALSE(a.segments[0].goal_yaw_error_deg);  // no yaw asked
+  std::printf("goto 3 2: yaw %.1f deg, %.3f m off; goto 3 2 90: yaw %.1f deg, %.3f m off\n",
+              *a.segments[0].final_yaw_deg, *a.goal_error_m, *b.segments[0].final_yaw_deg,
+              *b.goal_error_m);
+  EXPECT_LE(*a.goal_error_m, 0.25);
+  EXPECT_LE(*b.goal_error_m, 0.25);
+  EXPECT_GT(*b.segments[0].final_yaw_deg, *a.segments[0].final_yaw_deg + 10.0);
+  EXPECT_NEAR(*b.segments[0].goal_yaw_error_deg, 90.0 - *b.segments[0].final_yaw_deg, 1e-6);
+}
+
 TEST(Mission, AFallRefusesStandWithItsReasonUntilAReset) {
   Rig s;
   InProcessRobot r(*s.robot, s.sim, s.ctrl, evolved_archive());
