@@ -729,7 +729,8 @@ void Controller::on_cycle_boundary(const robot_state_t&, const MeasuredBase& mea
     if (drive_ == Drive::go_to) target = std::atan2(goal_.y() - trunk.y(), goal_.x() - trunk.x());
     double walked = 0;
     // Windows reaching back into the turn to a new heading would wind the correction up.
-    if (path_.direction(p.hold_window_s, heading_since_s_ + p.turn_settle_s, 0.03, walked)) {
+    const double settle_s = long_walk_gait_ ? p.turn_settle_s : 0.0;
+    if (path_.direction(p.hold_window_s, heading_since_s_ + settle_s, 0.03, walked)) {
       status_.walked_heading_rad = walked;
       const double e = wrap_angle(target - walked);
       // Integrate only while the cycles played could walk the corrected direction (no wind-up

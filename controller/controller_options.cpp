@@ -86,7 +86,7 @@ void add_controller_options(po::options_description& o) {
       "(the measured robot's velocity, yaw rate, tilt and feet)")(
       "drive.turn_settle_s", po::value<double>()->default_value(0.8),
       "s, after a new heading the hold measures the walked direction only from this late (the "
-      "turn would wind its correction up)")(
+      "turn would wind its correction up); drive.long_walk_gaits only")(
       "drive.yaw_hold_weight_deg", po::value<double>()->default_value(0.0),
       "deg of heading error one rad of yaw off the walk's start yaw costs, after a cycle (keeps "
       "the yaw, so the same cycles go on matching)")(

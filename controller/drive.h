@@ -44,9 +44,11 @@ struct DriveParams {
   Match match = Match::robot;
   double match_robot_after_s = 7.0;  ///< match robot: only this long after a new heading
   /// Archive gaits (space-separated) the long-walk mode (match robot and the speed cap, after
-  /// match_robot_after_s) is used for; others always match the reference and have no cap.
+  /// match_robot_after_s, and the turn settle) is used for; others always match the reference,
+  /// without cap or settle.
   std::string long_walk_gaits = "trot";
-  double turn_settle_s = 0.8;  ///< after a new heading, the hold measures windows from this late
+  /// After a new heading, the hold measures windows from this late (long_walk_gaits only).
+  double turn_settle_s = 0.8;
   double yaw_change_weight_rad = 0;
   /// Cost per rad the yaw after a cycle is off the yaw the walk started with: a steady yaw keeps
   /// the robot's velocity in its own frame steady, so the same cycles go on matching it.
