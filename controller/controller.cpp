@@ -135,6 +135,7 @@ void Controller::set_archive(const archive_t& archive) {
       std::make_unique<SrbdReference>(world_->runner(), srbd_.com_body, params_.swing_clearance_m);
   cycles_.reset();
   long_walk_gait_ = gait_listed(params_.drive.long_walk_gaits, archive.gait);
+  closed_loop_cycles_ = gait_listed(params_.drive.closed_loop_gaits, archive.gait);
   if (params_.drive.continuous) {
     CycleLibraryOptions o;
     o.skip_start_s = params_.drive.skip_start_s;
@@ -630,7 +631,7 @@ void Controller::walk_tick(const robot_state_t& s) {
   // longer carry the weight by the springs' deflection; the SRBD's normal forces must
   // (docs/controller.md).
   const ControllerParams::ContactFeedforward feedforward =
-      track_plan || (params_.closed_loop && params_.closed_loop_channels.height)
+      track_plan || (resynchronising() && params_.closed_loop_channels.height)
           ? ControllerParams::ContactFeedforward::full
           : params_.contact_feedforward;
   if (feedforward != ControllerParams::ContactFeedforward::off) {
@@ -843,6 +844,7 @@ void Controller::restart_cycle(int cell, int cycle, const MeasuredBase& measured
       f.position_world.y() = foot.y();
     }
   }
+  walk_entry_ = cycle;  // before the starts: it decides closed loop (drive.closed_loop_gaits)
   const std::span<const float> params(archive_->cells[cell].params);
   reference_->start_from(params, e, anchor.x(), anchor.y(), anchor_yaw,
                          resynchronising() ? params_.closed_loop_gain : 0.0,
@@ -850,7 +852,6 @@ void Controller::restart_cycle(int cell, int cycle, const MeasuredBase& measured
   if (resynchronising()) {
     nominal_->start_from(params, e, anchor.x(), anchor.y(), anchor_yaw, 0.0);
   }
-  walk_entry_ = cycle;
   status_.active_cell = cell;
   reference_msg_.cell = cell;
 }

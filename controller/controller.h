@@ -115,14 +115,18 @@ class Controller {
   int active_cycle() const { return walk_entry_; }
 
  private:
+  /// Closed loop on in this walk: cycle walks only for drive.closed_loop_gaits.
+  bool closed_loop_now() const {
+    return params_.closed_loop && (walk_entry_ < 0 || closed_loop_cycles_);
+  }
   /// Closed loop that re-synchronises the SRBD (scheme resync).
   bool resynchronising() const {
-    return params_.closed_loop &&
+    return closed_loop_now() &&
            params_.closed_loop_scheme == ControllerParams::ClosedLoopScheme::resync;
   }
   /// Closed loop that tracks the open-loop plan (scheme track).
   bool tracking() const {
-    return params_.closed_loop &&
+    return closed_loop_now() &&
            params_.closed_loop_scheme == ControllerParams::ClosedLoopScheme::track;
   }
   void enter(int8_t mode);
@@ -178,10 +182,11 @@ class Controller {
   double asked_heading_rad_ = 0;
   double hold_correction_rad_ = 0;                             // accumulated heading correction
   double last_predicted_dir_rad_ = 0, last_target_rad_ = 1e9;  // the last choice
-  bool long_walk_gait_ = false;  // the archive's gait is in drive.long_walk_gaits
-  double hold_yaw_rad_ = 0;      // the yaw the walk started with (drive.yaw_hold_weight)
-  double heading_since_s_ = 0;   // walk time when the asked heading last changed much
-  double walk_time_s_ = 0;       // s since the walk started
+  bool long_walk_gait_ = false;     // the archive's gait is in drive.long_walk_gaits
+  bool closed_loop_cycles_ = true;  // the archive's gait is in drive.closed_loop_gaits
+  double hold_yaw_rad_ = 0;         // the yaw the walk started with (drive.yaw_hold_weight)
+  double heading_since_s_ = 0;      // walk time when the asked heading last changed much
+  double walk_time_s_ = 0;          // s since the walk started
   Eigen::Vector2d goal_ = Eigen::Vector2d::Zero();
   bool has_goal_yaw_ = false;
   double goal_yaw_rad_ = 0;

@@ -138,6 +138,9 @@ void add_controller_options(po::options_description& o) {
       "drive.long_walk_gaits", po::value<std::string>()->default_value("trot"),
       "archive gaits (space-separated) for which drive.match robot and drive.speed_cap are used, "
       "drive.match_robot_after_s after a new heading; others match the reference, uncapped")(
+      "drive.closed_loop_gaits", po::value<std::string>()->default_value("trot"),
+      "archive gaits (space-separated) whose continuous walks run closed loop with "
+      "reference.closed_loop on; others walk their gait cycles open loop")(
       "drive.yaw_change_weight_deg", po::value<double>()->default_value(0.0),
       "deg of heading error one rad of a cycle's yaw change costs (keeps the yaw steady)")(
       "faults.max_tilt", po::value<double>()->default_value(0.8), "rad, trunk tilt -> damping")(
@@ -320,6 +323,7 @@ ControllerParams controller_params(const Config& c, const RobotModel& robot,
   d.yaw_steer_rad = kDeg * c.get_in_range<double>("drive.yaw_steer_deg", 0.0, 90.0);
   d.match_robot_after_s = c.get_in_range<double>("drive.match_robot_after_s", 0.0, 3600.0);
   d.long_walk_gaits = c.get<std::string>("drive.long_walk_gaits");
+  d.closed_loop_gaits = c.get<std::string>("drive.closed_loop_gaits");
   d.turn_settle_s = c.get_in_range<double>("drive.turn_settle_s", 0.0, 60.0);
   d.yaw_change_weight_rad = kDeg * c.get_in_range<double>("drive.yaw_change_weight_deg", 0.0, 1e6);
   p.max_tilt_rad = c.get_in_range<double>("faults.max_tilt", 0.01, 3.2);

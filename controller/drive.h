@@ -47,6 +47,10 @@ struct DriveParams {
   /// match_robot_after_s, and the turn settle) is used for; others always match the reference,
   /// without cap or settle.
   std::string long_walk_gaits = "trot";
+  /// Archive gaits (space-separated) whose continuous walks run closed loop when
+  /// reference.closed_loop is on; the others walk their cycles open loop (a jump archive fell
+  /// 4.6 s into a closed-loop cycle walk, while its single episodes track closed loop).
+  std::string closed_loop_gaits = "trot";
   /// After a new heading, the hold measures windows from this late (long_walk_gaits only).
   double turn_settle_s = 0.8;
   double yaw_change_weight_rad = 0;
