@@ -32,9 +32,6 @@ Blend smooth(double x) {
           60 * x * (1 - x) * (1 - 2 * x)};
 }
 
-double yaw_of(const Eigen::Matrix3d& R) {
-  return std::atan2(R(1, 0), R(0, 0));
-}
 Eigen::Matrix3d rz(double yaw) {
   return Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).matrix();
 }
@@ -170,7 +167,7 @@ bool Controller::refuse(const std::string& why) {
 }
 
 int Controller::start_cell_for(double heading_world_rad) const {
-  const double relative = wrap_angle(heading_world_rad - yaw_of(last_base_.rot_world));
+  const double relative = wrap_angle(heading_world_rad - heading_yaw(last_base_.rot_world));
   if (!cycles_) return cell_for_heading(relative);
   // The direction each cell walks over its start transient (before the first switch): the
   // 10 s descriptor of a curving path says little about its first second.
@@ -522,7 +519,7 @@ void Controller::start_walk(const robot_state_t& s, int cell) {
   walk_time_s_ = 0;
   heading_since_s_ = 0;
   hold_correction_rad_ = 0;
-  hold_yaw_rad_ = yaw_of(measured.rot_world);
+  hold_yaw_rad_ = heading_yaw(measured.rot_world);
   path_.clear();
   path_decimation_ = 0;
   switch_to_cell_.reset();
@@ -536,11 +533,11 @@ void Controller::start_walk(const robot_state_t& s, int cell) {
   } else {
     const archive_cell_t& c = archive_->cells[cell];
     reference_->start(
-        c.params, measured.pos_world.x(), measured.pos_world.y(), yaw_of(measured.rot_world),
+        c.params, measured.pos_world.x(), measured.pos_world.y(), heading_yaw(measured.rot_world),
         resynchronising() ? params_.closed_loop_gain : 0.0, params_.closed_loop_channels);
     if (resynchronising()) {
       nominal_->start(c.params, measured.pos_world.x(), measured.pos_world.y(),
-                      yaw_of(measured.rot_world), 0.0);
+                      heading_yaw(measured.rot_world), 0.0);
     }
   }
   walk_ticks_ = 0;  // both paths: the closed-loop lag ring refills from this stand
@@ -667,7 +664,7 @@ void Controller::stop_tick() {
     Eigen::Vector3d nominal_centre = Eigen::Vector3d::Zero();
     for (const auto& f : srbd_.feet_body) nominal_centre += f;
     nominal_centre /= legs_;
-    const double yaw = yaw_of(stop_from_.base_rot_world);
+    const double yaw = heading_yaw(stop_from_.base_rot_world);
     stop_base_goal_.rot_world = rz(yaw);
     stop_base_goal_.pos_world = centre - stop_base_goal_.rot_world * nominal_centre;
   }
@@ -768,7 +765,7 @@ void Controller::on_cycle_boundary(const robot_state_t&, const MeasuredBase& mea
                                           -p.hold_max_correction_rad, p.hold_max_correction_rad);
       }
     }
-    double yaw = yaw_of(measured.rot_world);
+    double yaw = heading_yaw(measured.rot_world);
     if (from_reference) yaw = heading_yaw(reference_->to_world(current.R_world_body));
     const double goal_yaw = drive_ == Drive::go_to && has_goal_yaw_
                                 ? goal_yaw_rad_
@@ -817,7 +814,7 @@ void Controller::restart_cycle(int cell, int cycle, const MeasuredBase& measured
     yaw_world = heading_yaw(reference_->to_world(cur.R_world_body));
   } else {
     p_world = measured.pos_world + measured.rot_world * srbd_.com_body;
-    yaw_world = yaw_of(measured.rot_world);
+    yaw_world = heading_yaw(measured.rot_world);
   }
   if (yaw_offset_rad != 0 && params_.drive.resync != DriveParams::Resync::robot_feet) {
     // Steer only the trunk: the stance feet and the velocity stay where they are in the world
