@@ -3,8 +3,6 @@
 #include <algorithm>
 #include <cmath>
 
-#include "core/srbd/srbd_model.h"
-
 namespace evoloco {
 
 namespace {
@@ -79,7 +77,7 @@ void PlanTracker::update(double t_s, const ReferenceSample& plan, const Measured
   Eigen::Matrix3d R_pm = Eigen::Matrix3d::Identity();
   if (p.swing_from_measured == SwingFrame::full) R_pm = R_p * R_m.transpose();
   if (p.swing_from_measured == SwingFrame::yaw) {
-    const double dyaw = heading_yaw(R_p) - heading_yaw(R_m);
+    const double dyaw = std::atan2(R_p(1, 0), R_p(0, 0)) - std::atan2(R_m(1, 0), R_m(0, 0));
     R_pm = Eigen::AngleAxisd(dyaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   }
   const bool from_measured_base =

@@ -1,7 +1,6 @@
 #include "simulator/simulator.h"
 
 #include "core/robot/joint_impedance.h"
-#include "core/srbd/srbd_model.h"
 
 #include <algorithm>
 #include <cmath>
@@ -237,7 +236,7 @@ void Simulator::push(const Eigen::Vector3d& force_world, double duration_s) {
 
 void Simulator::push_heading(const Eigen::Vector3d& force_heading, double duration_s) {
   const Eigen::Matrix3d R = world_.base_pose_world().linear();
-  const double yaw = heading_yaw(R);
+  const double yaw = std::atan2(R(1, 0), R(0, 0));
   push(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) * force_heading, duration_s);
 }
 
