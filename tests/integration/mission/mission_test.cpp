@@ -197,7 +197,9 @@ TEST(Mission, GotoWithAFinalYawTurnsTowardsIt) {
   EXPECT_LE(*a.goal_error_m, 0.25);
   EXPECT_LE(*b.goal_error_m, 0.25);
   EXPECT_GT(*b.segments[0].final_yaw_deg, *a.segments[0].final_yaw_deg + 10.0);
-  EXPECT_NEAR(*b.segments[0].goal_yaw_error_deg, 90.0 - *b.segments[0].final_yaw_deg, 1e-6);
+  // The error is unsigned: the turn may stop short of the asked yaw or overshoot it.
+  EXPECT_NEAR(*b.segments[0].goal_yaw_error_deg, std::abs(90.0 - *b.segments[0].final_yaw_deg),
+              1e-6);
 }
 
 TEST(Mission, AFallRefusesStandWithItsReasonUntilAReset) {
