@@ -204,6 +204,8 @@ TEST(BatchedEvaluator, AgreesWithScalarForEveryOption) {
          s.model.box_half_extent.z() = 0.10;  // as jump.ini: the low start needs the room
        }},
       {"legs urdf", [](SrbdSetup& s) { s.model.legs_from_urdf = true; }},
+      {"legs box (the paper's model; trot.ini has the legs)",
+       [](SrbdSetup& s) { s.model.legs_from_urdf = false; }},
       {"legs urdf, wide box, on_box terminate",
        [](SrbdSetup& s) {
          s.model.legs_from_urdf = true;
@@ -296,6 +298,7 @@ TEST(BatchedEvaluator, NonFiniteEpisodesAreInvalidLikeTheReference) {
   // Huge weights saturate every output; with the stabilisers off and no termination the body
   // tumbles; whatever happens, the verdicts agree.
   SrbdSetup s = config_setup("trot.ini");
+  s.model.legs_from_urdf = false;  // the box: the legs' torque limits would bound every force
   s.rules.on_fall = ViolationRule::penalise;
   s.model.normal_force_max = 1e30;
   s.model.mu = 1e6;
