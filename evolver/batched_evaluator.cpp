@@ -601,6 +601,12 @@ struct BatchedEvaluator::Stream {
   std::deque<std::unique_ptr<Job>> jobs;  // front: the oldest not waited for
   std::atomic<size_t> available{0};       // tasks not handed, over all jobs (read without m)
   bool stop = false;
+  // Callers in wait() or cancel(). While there are none, a thread whose lanes are partly idle
+  // with nothing queued sleeps instead of stepping a partly empty register (the idle lanes
+  // cost their share of every step): the caller is then verifying, inserting or making the
+  // next batch, and submit() or its next wait() wakes the thread. The lanes' episodes are the
+  // same whenever they run, so this changes no result.
+  int waiters = 0;
   Clock::time_point prev_done{};
   std::vector<std::thread> threads;
 
@@ -865,7 +871,10 @@ double BatchedEvaluator::wait() {
   {
     std::unique_lock lock(st.m);
     if (st.jobs.empty()) throw std::logic_error("batched evaluator: wait() without a batch");
+    ++st.waiters;  // threads sleeping with partly idle lanes go on (see Stream::waiters)
+    st.work_cv.notify_all();
     st.done_cv.wait(lock, [&] { return st.jobs.front()->finished == st.jobs.front()->tasks; });
+    --st.waiters;
     job = std::move(st.jobs.front());
     st.jobs.pop_front();
     if (job->tasks > 0) {
@@ -899,12 +908,15 @@ void BatchedEvaluator::cancel() {
     j->finished += left;
     st.available.fetch_sub(left, std::memory_order_relaxed);
   }
+  ++st.waiters;  // threads sleeping with partly idle lanes finish their episodes
+  st.work_cv.notify_all();
   st.done_cv.wait(lock, [&] {
     for (auto& j : st.jobs) {
       if (j->finished < j->tasks) return false;
     }
     return true;
   });
+  --st.waiters;
   st.jobs.clear();
 }
 
@@ -968,8 +980,9 @@ void BatchedEvaluator::worker() {
   Stream::Job* finished[kLanes];
   int num_finished = 0;
   uint32_t freed = 0;
-  // Reports the finished results and gives idle lanes tasks; with no task at all, sleeps until
-  // one is queued. Returns false when the evaluator stops.
+  // Reports the finished results and gives idle lanes tasks; with no task at all, or with
+  // lanes left idle while no caller waits (Stream::waiters), sleeps until a batch is queued or
+  // a caller waits. Returns false when the evaluator stops.
   const auto exchange = [&]() -> bool {
     std::pair<Stream::Job*, size_t> got[kLanes];
     int num_got = 0;
@@ -989,7 +1002,11 @@ void BatchedEvaluator::worker() {
           if (!t.first) break;
           got[num_got++] = t;
         }
-        if (num_got > 0 || active > 0) break;
+        const int busy = active + num_got;
+        if (busy == kLanes || (busy > 0 && st.waiters > 0)) break;
+#ifdef EVOLOCO_NO_PARK
+        if (busy > 0) break;
+#endif
         st.work_cv.wait(lock);
       }
     }

@@ -8,6 +8,7 @@
 
 #include "core/archive/archive_file.h"
 #include "evolver/rng.h"
+#include "evolver/rng_lanes.h"
 #include "evolver/worker_pool.h"
 
 namespace evoloco {
@@ -43,37 +44,81 @@ void MapElites::make_genomes(uint64_t seed, int64_t generation, int first, int c
   const bool random =
       static_cast<double>(filled.size()) < s_.random_fraction * s_.num_cells || filled.empty();
   const ZigguratTables& zig = ZigguratTables::get();
-  const auto make = [&](int k, std::vector<double>& normals) {
-    const int i = first + k;
-    Rng rng = Rng::stream(seed, static_cast<uint64_t>(generation), static_cast<uint64_t>(i));
+  const double sigma_iso = s_.sigma_iso;
+  const float lo = s_.lo, hi = s_.hi;
+  // Genome k of Iso+LineDD: from parents x, y, the line factor and its P normals n[j * stride]
+  // (drawn from its stream after the parents and the line factor: parents()),
+  // x + sigma_iso n + line (y - x), clamped.
+  const auto vary = [&](int k, const float* x, const float* y, double line, const double* n,
+                        size_t stride) {
     float* g = genomes.data() + static_cast<size_t>(k) * P;
-    if (random) {
-      for (size_t j = 0; j < P; ++j) g[j] = static_cast<float>(rng.uniform(s_.init_lo, s_.init_hi));
-      return;
-    }
-    const float* x = cells_[filled[rng.below(filled.size())]].params.data();
-    const float* y = cells_[filled[rng.below(filled.size())]].params.data();
-    const double line = s_.sigma_line * rng.normal_zig(zig);
-    // The draws first (the random stream is sequential), then the arithmetic, which then
-    // vectorises: the same numbers as one loop (no contraction in ISO C++ mode).
-    double* n = normals.data();
-    for (size_t j = 0; j < P; ++j) n[j] = rng.normal_zig(zig);
-    const double sigma_iso = s_.sigma_iso;
-    const float lo = s_.lo, hi = s_.hi;
     for (size_t j = 0; j < P; ++j) {
-      const double v = x[j] + sigma_iso * n[j] + line * (y[j] - x[j]);
+      const double v = x[j] + sigma_iso * n[j * stride] + line * (y[j] - x[j]);
       g[j] = std::clamp(static_cast<float>(v), lo, hi);
     }
   };
+  const auto parents = [&](int k, const float*& x, const float*& y, double& line) {
+    Rng rng =
+        Rng::stream(seed, static_cast<uint64_t>(generation), static_cast<uint64_t>(first + k));
+    x = cells_[filled[rng.below(filled.size())]].params.data();
+    y = cells_[filled[rng.below(filled.size())]].params.data();
+    line = s_.sigma_line * rng.normal_zig(zig);
+    return rng;
+  };
+  const auto make = [&](int k, std::vector<double>& normals) {
+    if (random) {
+      Rng rng =
+          Rng::stream(seed, static_cast<uint64_t>(generation), static_cast<uint64_t>(first + k));
+      float* g = genomes.data() + static_cast<size_t>(k) * P;
+      for (size_t j = 0; j < P; ++j) g[j] = static_cast<float>(rng.uniform(s_.init_lo, s_.init_hi));
+      return;
+    }
+    const float *x, *y;
+    double line;
+    Rng rng = parents(k, x, y, line);
+    // The draws first (the random stream is sequential), then the arithmetic, which then
+    // vectorises. GCC contracts it into FMAs (its default for C++, also with -std=c++20); both
+    // paths run this one expression in vary(), so they contract it alike.
+    for (size_t j = 0; j < P; ++j) normals[j] = rng.normal_zig(zig);
+    vary(k, x, y, line, normals.data(), 1);
+  };
+#ifdef EVOLOCO_RNG_LANES
+  // Genomes k0 .. k0 + 7 (fewer at the end) made together: their normals drawn side by side
+  // (evolver/rng_lanes.h), the same numbers as make().
+  const int unit = random ? 1 : RngLanes8::kLanes;  // genomes per work item
+  const auto make8 = [&](int k0, std::vector<double>& normals, RngLanes8& lanes) {
+    constexpr int L = RngLanes8::kLanes;
+    const int m = std::min(L, count - k0);
+    const float* x[L];
+    const float* y[L];
+    double line[L];
+    for (int l = 0; l < L; ++l) lanes.set(l, l < m ? parents(k0 + l, x[l], y[l], line[l]) : Rng(0));
+    lanes.normals(zig, static_cast<int>(P), normals.data());
+    for (int l = 0; l < m; ++l) vary(k0 + l, x[l], y[l], line[l], normals.data() + l * P, 1);
+  };
+#else
+  const int unit = 1;
+  struct RngLanes8 {};
+#endif
+  const auto run_unit = [&](int k0, std::vector<double>& normals, RngLanes8& lanes) {
+#ifdef EVOLOCO_RNG_LANES
+    if (!random) return make8(k0, normals, lanes);
+#endif
+    (void)lanes;
+    make(k0, normals);
+  };
+  const size_t normals_size = P * static_cast<size_t>(unit);
   if (!pool || pool->workers() == 0) {
-    std::vector<double> normals(P);
-    for (int k = 0; k < count; ++k) make(k, normals);
+    std::vector<double> normals(normals_size);
+    RngLanes8 lanes;
+    for (int k = 0; k < count; k += unit) run_unit(k, normals, lanes);
     return;
   }
   const int parts = pool->workers() + 1;
   pool->run([&](int part) {
-    std::vector<double> normals(P);
-    for (int k = part; k < count; k += parts) make(k, normals);
+    std::vector<double> normals(normals_size);
+    RngLanes8 lanes;
+    for (int k = part * unit; k < count; k += parts * unit) run_unit(k, normals, lanes);
   });
 }
 

@@ -67,7 +67,7 @@ class Rng {
     return result;
   }
   /// [0, 1) with 53 random bits.
-  double uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
+  double uniform() { return uniform_of(next()); }
   double uniform(double lo, double hi) { return lo + (hi - lo) * uniform(); }
   /// [0, n)
   uint64_t below(uint64_t n) {
@@ -93,26 +93,62 @@ class Rng {
   /// which made make_batch cost a fifth of the evolver's time. The mutation uses it.
   double normal_zig() { return normal_zig(ZigguratTables::get()); }
   /// The same with the tables passed in (the mutation's loop: no static guard per draw).
-  double normal_zig(const ZigguratTables& t) {
+  double normal_zig(const ZigguratTables& t) { return zig_normal(t, *this); }
+  /// The generator's state (xoshiro256**), to run streams side by side (evolver/rng_lanes.h).
+  std::array<uint64_t, 4> state() const { return {s_[0], s_[1], s_[2], s_[3]}; }
+  static Rng from_state(const std::array<uint64_t, 4>& s) {
+    Rng r(0);
+    for (int k = 0; k < 4; ++k) r.s_[k] = s[k];
+    return r;
+  }
+
+  /// The ziggurat on any source of a stream's 64-bit draws (`uint64_t next()`): this Rng, or
+  /// draws of it made ahead in a buffer (evolver/rng_lanes.h). One code for both, so both give
+  /// the same numbers.
+  template <class Source>
+  static double zig_normal(const ZigguratTables& t, Source& src) {
     for (;;) {
-      const uint64_t bits = next();
-      const double u = 2.0 * (static_cast<double>(bits >> 11) * 0x1.0p-53) - 1.0;  ///< [-1, 1)
-      const int i = static_cast<int>(bits & 0x7f);  ///< low bits: the block
+      const uint64_t bits = src.next();
+      const double u = zig_u(bits);
+      const int i = zig_block(bits);
       if (std::fabs(u) < t.ratio[i]) return u * t.x[i];
-      if (i == 0) return zig_tail(u < 0);
-      const double x = u * t.x[i];
-      const double f0 = std::exp(-0.5 * (t.x[i] * t.x[i] - x * x));
-      const double f1 = std::exp(-0.5 * (t.x[i + 1] * t.x[i + 1] - x * x));
-      if (f1 + uniform() * (f0 - f1) < 1.0) return x;
+      double x;
+      if (zig_rest(t, bits, src, x)) return x;
     }
+  }
+  /// The parts of a ziggurat draw from its 64 bits: u in [-1, 1) and the block (low 7 bits).
+  static double zig_u(uint64_t bits) {
+    return 2.0 * (static_cast<double>(bits >> 11) * 0x1.0p-53) - 1.0;
+  }
+  static int zig_block(uint64_t bits) { return static_cast<int>(bits & 0x7f); }
+  /// The rest of a ziggurat draw whose `bits` failed the fast test (|u| >= ratio[i]): the tail
+  /// or the wedge, drawing from src; false when the wedge rejects (draw again).
+  template <class Source>
+  static bool zig_rest(const ZigguratTables& t, uint64_t bits, Source& src, double& out) {
+    const double u = zig_u(bits);
+    const int i = zig_block(bits);
+    if (i == 0) {
+      out = zig_tail(src, u < 0);
+      return true;
+    }
+    const double x = u * t.x[i];
+    const double f0 = std::exp(-0.5 * (t.x[i] * t.x[i] - x * x));
+    const double f1 = std::exp(-0.5 * (t.x[i + 1] * t.x[i + 1] - x * x));
+    if (f1 + uniform_of(src.next()) * (f0 - f1) < 1.0) {
+      out = x;
+      return true;
+    }
+    return false;
   }
 
  private:
-  double zig_tail(bool negative) {
+  static double uniform_of(uint64_t bits) { return static_cast<double>(bits >> 11) * 0x1.0p-53; }
+  template <class Source>
+  static double zig_tail(Source& src, bool negative) {
     double x, y;
     do {
-      x = std::log(1.0 - uniform()) / ZigguratTables::kR;  ///< 1 - uniform() is in (0, 1]
-      y = std::log(1.0 - uniform());
+      x = std::log(1.0 - uniform_of(src.next())) / ZigguratTables::kR;  ///< 1 - u is in (0, 1]
+      y = std::log(1.0 - uniform_of(src.next()));
     } while (-2 * y < x * x);
     return negative ? x - ZigguratTables::kR : ZigguratTables::kR - x;
   }

@@ -3,9 +3,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <utility>
 #include <vector>
 
+#include "evolver/rng.h"
 #include "evolver/worker_pool.h"
 
 namespace evoloco {
@@ -153,6 +156,54 @@ TEST(MapElites, BatchMadeOnAPoolIsTheBatchMadeAlone) {
       me.make_batch(3, generation, alone);
       me.make_batch(3, generation, pooled, &pool);
       EXPECT_EQ(alone, pooled) << workers << " workers, generation " << generation;
+    }
+  }
+}
+
+// make_genomes draws the normals of eight genomes side by side (evolver/rng_lanes.h on AVX-512
+// machines): the genomes must be exactly those of the rule in map_elites.h, written here with
+// one scalar stream per genome. Enough draws that the ziggurat's wedges and tail (the scalar
+// fallback of a lane) occur many times; odd counts and offsets leave spare lanes.
+TEST(MapElites, EightStreamBatchIsTheScalarBatch) {
+  MapElitesSettings s;
+  s.num_cells = 10;
+  s.batch = 45;
+  s.sigma_iso = 0.3;  // large, so clamping is exercised too
+  const ZigguratTables& zig = ZigguratTables::get();
+  for (int P : {207, 11, 1}) {
+    MapElites me(s, P);
+    std::vector<float> parents(3 * P);
+    for (int k = 0; k < 3 * P; ++k) parents[k] = 0.013f * static_cast<float>(k % 23) - 0.15f;
+    std::vector<Evaluation> pe{eval(1, 1.0), eval(4, 1.0), eval(8, 1.0)};
+    me.insert(parents, pe);
+    const int filled[] = {1, 4, 8};
+    int64_t slow = 0;  // draws that failed the ziggurat's fast test
+    for (int64_t generation = 0; generation < 30; ++generation) {
+      for (auto [first, count] : {std::pair{0, 45}, std::pair{3, 29}, std::pair{44, 1}}) {
+        std::vector<float> got;
+        me.make_genomes(9, generation, first, count, got);
+        ASSERT_EQ(got.size(), static_cast<size_t>(count * P));
+        for (int k = 0; k < count; ++k) {
+          Rng rng =
+              Rng::stream(9, static_cast<uint64_t>(generation), static_cast<uint64_t>(first + k));
+          const float* x = me.cells()[filled[rng.below(3)]].params.data();
+          const float* y = me.cells()[filled[rng.below(3)]].params.data();
+          const double line = s.sigma_line * rng.normal_zig(zig);
+          for (int j = 0; j < P; ++j) {
+            Rng peek = rng;
+            const uint64_t bits = peek.next();
+            slow += std::fabs(Rng::zig_u(bits)) < zig.ratio[Rng::zig_block(bits)] ? 0 : 1;
+            const double v = x[j] + s.sigma_iso * rng.normal_zig(zig) + line * (y[j] - x[j]);
+            const float want = std::clamp(static_cast<float>(v), s.lo, s.hi);
+            ASSERT_EQ(got[static_cast<size_t>(k * P + j)], want)
+                << "P " << P << ", generation " << generation << ", genome " << first + k
+                << ", parameter " << j;
+          }
+        }
+      }
+    }
+    if (P == 207) {
+      EXPECT_GT(slow, 1000);  // 30 x 75 genomes x 207 draws: ~1.2% of 466 k
     }
   }
 }

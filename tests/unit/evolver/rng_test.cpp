@@ -1,10 +1,12 @@
 // The evolver's random streams: fixed by (seed, generation, index), and the normals are
 // standard normal (both values of each Box-Muller pair are used).
 #include "evolver/rng.h"
+#include "evolver/rng_lanes.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <vector>
 
 namespace evoloco {
 namespace {
@@ -64,6 +66,34 @@ TEST(Rng, ZigguratNormalsAreStandardNormal) {
   Rng a = Rng::stream(1, 2, 3), b = Rng::stream(1, 2, 3);
   for (int k = 0; k < 1000; ++k) EXPECT_EQ(a.normal_zig(), b.normal_zig());
 }
+
+#ifdef EVOLOCO_RNG_LANES
+// Eight streams side by side (the mutation's, evolver/rng_lanes.h) give each stream's
+// normal_zig numbers, also when the draws made ahead run out (spare 0 and 1: every wedge or
+// tail then continues the stream itself) and when lanes are set again for the next genomes.
+TEST(Rng, EightStreamsGiveEachStreamsZigguratNormals) {
+  const ZigguratTables& t = ZigguratTables::get();
+  for (int spare : {0, 1, 32}) {
+    RngLanes8 lanes(spare);
+    for (int round = 0; round < 3; ++round) {
+      const int n = 50 + 200 * round;
+      std::vector<Rng> scalar;
+      for (int l = 0; l < RngLanes8::kLanes; ++l) {
+        scalar.push_back(Rng::stream(5, static_cast<uint64_t>(round), static_cast<uint64_t>(l)));
+        lanes.set(l, scalar.back());
+      }
+      std::vector<double> got(static_cast<size_t>(n) * RngLanes8::kLanes);
+      lanes.normals(t, n, got.data());
+      for (int l = 0; l < RngLanes8::kLanes; ++l) {
+        for (int j = 0; j < n; ++j) {
+          ASSERT_EQ(got[static_cast<size_t>(l * n + j)], scalar[l].normal_zig(t))
+              << "spare " << spare << ", round " << round << ", lane " << l << ", draw " << j;
+        }
+      }
+    }
+  }
+}
+#endif
 
 }  // namespace
 }  // namespace evoloco
