@@ -1004,9 +1004,6 @@ void BatchedEvaluator::worker() {
         }
         const int busy = active + num_got;
         if (busy == kLanes || (busy > 0 && st.waiters > 0)) break;
-#ifdef EVOLOCO_NO_PARK
-        if (busy > 0) break;
-#endif
         st.work_cv.wait(lock);
       }
     }

@@ -6,10 +6,12 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <fstream>
 #include <iterator>
 #include <random>
 #include <stdexcept>
+#include <thread>
 
 #include "evolver/batched_evaluator.h"
 #include "evolver/scalar_evaluator.h"
@@ -100,6 +102,37 @@ TEST(BatchStream, CancelDropsQueuedBatchesAndTheEvaluatorGoesOn) {
   // And a cancel with nothing queued, then the destructor with a batch queued, return.
   ev.cancel();
   ev.submit(a, out_a);
+}
+
+// While no caller waits, a thread whose lanes are partly idle with nothing queued sleeps,
+// holding the episodes it runs (BatchedEvaluator::Stream::waiters): wait() and cancel() must
+// wake it, and the results stay those of evaluate(). 37 genomes on 2 x 16 lanes leave lanes
+// idle; the pauses give the threads time to go to sleep before the caller comes back.
+TEST(BatchStream, ThreadsSleepingWithIdleLanesFinishWhenACallerComes) {
+  const SrbdWorld world(config_setup("trot.ini"));
+  const int P = BatchedEvaluator(world, 180, 1).num_params();
+  const auto a = random_genomes(37, P, 0.1f, 5), b = random_genomes(37, P, 0.3f, 6);
+  std::vector<Evaluation> ref_a(37), ref_b(37), out_a(37), out_b(37);
+  BatchedEvaluator(world, 180, 1).evaluate(a, ref_a);
+  BatchedEvaluator(world, 180, 1).evaluate(b, ref_b);
+  BatchedEvaluator ev(world, 180, 2);
+  for (int round = 0; round < 3; ++round) {
+    ev.submit(a, out_a);
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    ev.submit(b, out_b);  // wakes the threads: b's genomes fill the idle lanes
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    ev.wait();
+    expect_same(ref_a, out_a, "a, round " + std::to_string(round));
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    ev.wait();
+    expect_same(ref_b, out_b, "b, round " + std::to_string(round));
+  }
+  ev.submit(a, out_a);
+  std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  ev.cancel();  // returns: the sleeping threads finish their episodes
+  ev.submit(b, out_b);
+  std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  // The destructor, with the batch queued and threads asleep, returns.
 }
 
 }  // namespace
