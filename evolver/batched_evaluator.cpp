@@ -1036,7 +1036,8 @@ void BatchedEvaluator::worker() {
     EpisodeResult e = pending[l];
     if (fell) {
       e.sums.fallen_steps = 1;  // as run_episode: counted once
-      e.fitness = episode_fitness(e.sums, e.final_x, e.final_y, k.rules.steps, k.weights);
+      e.fitness = episode_fitness_with_heading(e.sums, e.final_x, e.final_y, e.heading,
+                                               k.rules.steps, k.weights);
     }
     in_margin &= ~(1u << l);
     emit(l, e);
@@ -1085,7 +1086,8 @@ void BatchedEvaluator::worker() {
         e.final_yaw = std::atan2(static_cast<double>(lane(s.R[3], l)), lane(s.R[0], l));
         e.heading = std::atan2(e.final_y, e.final_x);
         e.cell = heading_cell(e.heading, k.num_cells);
-        e.fitness = episode_fitness(sums, e.final_x, e.final_y, k.rules.steps, k.weights);
+        e.fitness = episode_fitness_with_heading(sums, e.final_x, e.final_y, e.heading,
+                                                 k.rules.steps, k.weights);
         if (k.rules.fall_margin_steps > 0 && !lane(terminated, l) && sums.fallen_steps == 0) {
           pending[l] = e;
           margin_end[l] = e.steps + k.rules.fall_margin_steps;

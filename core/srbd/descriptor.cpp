@@ -30,4 +30,8 @@ double desired_yaw(double x, double y) {
   return x >= 0 ? theta : wrap_angle(theta - std::numbers::pi);
 }
 
+double desired_yaw_of_heading(double x, double theta) {
+  return x >= 0 ? theta : wrap_angle(theta - std::numbers::pi);
+}
+
 }  // namespace evoloco

@@ -12,5 +12,8 @@ int heading_cell(double heading_rad, int num_cells);
 /// Centre of a cell's heading bin.
 double cell_center_heading(int cell, int num_cells);
 double desired_yaw(double x, double y);
+/// desired_yaw(x, y) from its heading theta = atan2(y, x), already computed: the same number
+/// without the second atan2.
+double desired_yaw_of_heading(double x, double theta);
 
 }  // namespace evoloco

@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <random>
 
 #include "core/srbd/descriptor.h"
 #include "core/srbd/episode.h"
@@ -121,6 +122,42 @@ TEST(Fitness, DistanceMinusWeightedPenalties) {
   EXPECT_NEAR(episode_fitness(side, 1, 0, 4, we), episode_fitness(side, 1, 0, 4, w) - 20.0, 1e-9);
   side.fallen_steps = 0;
   EXPECT_NEAR(episode_fitness(side, 1, 0, 4, we), episode_fitness(side, 1, 0, 4, w), 1e-9);
+}
+
+// The batched evaluator scores with the heading it already has (episode_fitness_with_heading):
+// the same number, bit for bit, as episode_fitness, which computes it again. Random sums and
+// displacements in every quadrant (and on the axes), with and without the fall terms.
+TEST(Fitness, WithTheHeadingIsTheSameNumber) {
+  std::mt19937_64 gen(17);
+  std::uniform_real_distribution<double> pos(-6, 6), sum(0, 3000), unit(-1, 1);
+  FitnessWeights w, we;
+  we.fall_event = 20;
+  we.fall = 10;
+  int checked = 0;
+  for (int k = 0; k < 200000; ++k) {
+    EpisodeSums s;
+    s.steps = 1 + static_cast<int>(gen() % 1000);
+    s.xx = sum(gen);
+    s.yy = sum(gen);
+    s.xy = 0.5 * sum(gen) * unit(gen);
+    s.cos_yaw = s.steps * unit(gen);
+    s.sin_yaw = s.steps * unit(gen);
+    s.tilt2 = 0.01 * sum(gen);
+    s.height2 = 0.001 * sum(gen);
+    s.box = 0.01 * sum(gen);
+    s.fallen_steps = gen() % 3 == 0 ? 1 : 0;
+    s.lost_steps = static_cast<int>(gen() % 50);
+    double x = pos(gen), y = pos(gen);
+    if (k % 97 == 0) x = 0;
+    if (k % 89 == 0) y = 0;
+    for (const FitnessWeights& fw : {w, we}) {
+      const double a = episode_fitness(s, x, y, 1000, fw);
+      const double b = episode_fitness_with_heading(s, x, y, std::atan2(y, x), 1000, fw);
+      ASSERT_EQ(a, b) << "x " << x << ", y " << y << ", sample " << k;
+      ++checked;
+    }
+  }
+  EXPECT_EQ(checked, 400000);
 }
 
 }  // namespace
