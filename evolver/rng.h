@@ -88,9 +88,10 @@ class Rng {
     has_spare_ = true;
     return r * std::cos(a);
   }
-  /// Standard normal by the ziggurat (exact; one 64-bit draw and a table compare for 98.8% of
-  /// the values, exp/log only in the wedges and the tail): about 15x cheaper than normal(),
-  /// which made make_batch cost a fifth of the evolver's time. The mutation uses it.
+  /// Standard normal by the ziggurat (exact; one 64-bit draw and a table compare for 97.2% of
+  /// the draws, two exp in the wedges (block 127, whose ratio is 0, always: 0.8% of the draws)
+  /// and log in the tail; measured 2.8% of the draws leave the fast path): about 15x cheaper than
+  /// normal(), which made make_batch cost a fifth of the evolver's time. The mutation uses it.
   double normal_zig() { return normal_zig(ZigguratTables::get()); }
   /// The same with the tables passed in (the mutation's loop: no static guard per draw).
   double normal_zig(const ZigguratTables& t) { return zig_normal(t, *this); }
