@@ -85,6 +85,16 @@ void add_controller_options(po::options_description& o) {
       "measured_base (legs' targets from the measured trunk: the springs only damp)")(
       "track.stance_blend_s", po::value<double>()->default_value(0.1),
       "s, track scheme: blend of a stance target from its touch-down value")(
+      "track.extra_mass_kg", po::value<double>()->default_value(0.0, "0"),
+      "kg, track scheme: declared mass beyond the model's (a payload); the plan's forces are "
+      "scaled by (m + extra) / m, and the online estimate starts here at each walk")(
+      "track.mass_estimate_rate_per_m", po::value<double>()->default_value(1.0, "1"),
+      "1/m, track scheme: online estimate of the extra mass from the vertical error in stance, "
+      "d extra/dt = rate m (e_vz + lambda e_z) (plan normal force / m g); 0: off")(
+      "track.mass_estimate_lambda_per_s", po::value<double>()->default_value(5.0, "5"),
+      "1/s, track scheme: weight of the height error against the vertical velocity error")(
+      "track.max_extra_mass_fraction", po::value<double>()->default_value(0.5, "0.5"),
+      "track scheme: bound of the extra mass (declared or estimated), fraction of the model's")(
       "drive.continuous", po::value<bool>()->default_value(true),
       "walks go on gait cycle after gait cycle until stopped (false: one policy episode)")(
       "drive.resync", po::value<std::string>()->default_value("robot"),
@@ -283,6 +293,11 @@ ControllerParams controller_params(const Config& c, const RobotModel& robot,
   else
     c.fail("track.stance_targets", "must be plan, measured_feet or measured_base");
   tr.stance_blend_s = c.get_in_range<double>("track.stance_blend_s", 0.0, 10.0);
+  tr.max_extra_mass_fraction = c.get_in_range<double>("track.max_extra_mass_fraction", 0.0, 2.0);
+  tr.extra_mass_kg = c.get_in_range<double>("track.extra_mass_kg", -1000.0, 1000.0);
+  tr.mass_estimate_rate_per_m = c.get_in_range<double>("track.mass_estimate_rate_per_m", 0.0, 1e3);
+  tr.mass_estimate_lambda_per_s =
+      c.get_in_range<double>("track.mass_estimate_lambda_per_s", 0.0, 1e3);
   DriveParams& d = p.drive;
   d.continuous = c.get<bool>("drive.continuous");
   const std::string resync = c.get<std::string>("drive.resync");

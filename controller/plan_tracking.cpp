@@ -30,6 +30,9 @@ void PlanTracker::reset(double t_s) {
   was_stance_.fill(true);  // a walk starts from a stand: every plan stance foot just landed
   touchdown_t_.fill(t_s);
   error_ = {};
+  const double bound = params_.max_extra_mass_fraction * mass_kg_;
+  extra_mass_kg_ = std::clamp(params_.extra_mass_kg, -bound, bound);
+  last_t_s_ = t_s;
 }
 
 void PlanTracker::update(double t_s, const ReferenceSample& plan, const MeasuredBase& m,
@@ -50,9 +53,28 @@ void PlanTracker::update(double t_s, const ReferenceSample& plan, const Measured
   error_.rotation = R_m * rotation_log(R_m.transpose() * R_p);
   error_.angvel = omega_p - omega_m;
 
+  // Extra mass: adapted from the vertical error while the plan's forces act on the robot.
+  double plan_normal_n = 0;
+  for (int i = 0; i < num_feet_; ++i) {
+    loaded_[i] = plan.stance[i] && contact[i];
+    if (loaded_[i]) plan_normal_n += std::max(0.0, plan.foot_force_world[i].z());
+  }
+  const double dt_s = std::clamp(t_s - last_t_s_, 0.0, 0.1);
+  last_t_s_ = t_s;
+  if (p.mass_estimate_rate_per_m > 0 && plan_normal_n > 0) {
+    constexpr double kGravity = 9.81;
+    const double s = error_.com_vel.z() + p.mass_estimate_lambda_per_s * error_.com_pos.z();
+    const double bound = p.max_extra_mass_fraction * mass_kg_;
+    extra_mass_kg_ = std::clamp(
+        extra_mass_kg_ + dt_s * p.mass_estimate_rate_per_m * s * plan_normal_n / kGravity, -bound,
+        bound);
+  }
+  const double mass_scale = (mass_kg_ + extra_mass_kg_) / mass_kg_;
+
   // Corrective wrench about the measured COM, distributed over the loaded feet.
   asked_force_ =
       mass_kg_ * (p.kp_position_per_s2 * error_.com_pos + p.kd_position_per_s * error_.com_vel);
+  if (extra_mass_kg_ != 0) asked_force_ *= mass_scale;
   asked_moment_ =
       R_m * inertia_com_body_ * R_m.transpose() *
       (p.kp_orientation_per_s2 * error_.rotation + p.kd_orientation_per_s * error_.angvel);
@@ -60,7 +82,7 @@ void PlanTracker::update(double t_s, const ReferenceSample& plan, const Measured
   lever.fill(Eigen::Vector3d::Zero());
   for (int i = 0; i < num_feet_; ++i) {
     force_[i] = plan.foot_force_world[i];
-    loaded_[i] = plan.stance[i] && contact[i];
+    if (extra_mass_kg_ != 0) force_[i] *= mass_scale;
     lever[i] = m.foot_pos_world[i] - com_m;
   }
   wrench_ = distribute_wrench(asked_force_, asked_moment_, lever, loaded_, num_feet_,

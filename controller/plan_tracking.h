@@ -50,6 +50,17 @@ struct PlanTrackingParams {
   enum class StanceTargets { plan, measured_feet, measured_base };
   StanceTargets stance_targets = StanceTargets::plan;
   double stance_blend_s = 0.1;  ///< s, blend from the touch-down target to the stance target
+  /// Mass the robot carries beyond the model's (a payload): the plan's contact forces and the
+  /// wrench's mass are scaled by (m + extra) / m. The estimate starts at extra_mass_kg (a
+  /// declared payload) at every walk start and, with mass_estimate_rate_per_m > 0, adapts
+  /// online while a foot is loaded (an adaptive law on the vertical tracking error):
+  ///   d extra / dt = rate m s (Y / g),  s = e_vz + lambda e_z,  Y = sum of the loaded plan's
+  ///   normal forces / m  (plan minus measured COM; Y vanishes in flight),
+  /// bounded to +-max_extra_mass_fraction m.
+  double extra_mass_kg = 0;
+  double mass_estimate_rate_per_m = 0;  ///< 1/m; the controller's default is 1 (options)
+  double mass_estimate_lambda_per_s = 5;
+  double max_extra_mass_fraction = 0.5;
 };
 
 /// Plan minus measured, world axes (COM; orientation as a rotation vector).
@@ -87,6 +98,8 @@ class PlanTracker {
   const Eigen::Vector3d& asked_force_world() const { return asked_force_; }
   const Eigen::Vector3d& asked_moment_world() const { return asked_moment_; }
   const PlanTrackingParams& params() const { return params_; }
+  /// kg, the current estimate of the mass beyond the model's.
+  double extra_mass_kg() const { return extra_mass_kg_; }
   void set_swing_frame(PlanTrackingParams::SwingFrame frame) {
     params_.swing_from_measured = frame;
   }
@@ -98,6 +111,7 @@ class PlanTracker {
   Eigen::Vector3d com_body_;
   int num_feet_;
   PlanError error_;
+  double extra_mass_kg_ = 0, last_t_s_ = 0;
   Eigen::Vector3d asked_force_ = Eigen::Vector3d::Zero(), asked_moment_ = Eigen::Vector3d::Zero();
   WrenchDistributionResult wrench_;
   std::array<Eigen::Vector3d, kMaxWbikLegs> force_, target_, offset_, touchdown_offset_,

@@ -7,3 +7,4 @@ evoloco_add_test(controller_test SOURCES controller_test.cpp LIBS controller sim
 evoloco_add_test(controller_options_test SOURCES controller_options_test.cpp LIBS controller test_support LABEL unit)
 evoloco_add_test(closed_loop_identity_test SOURCES closed_loop_identity_test.cpp LIBS controller LABEL unit)
 evoloco_add_test(wrench_distribution_test SOURCES wrench_distribution_test.cpp LIBS controller LABEL unit)
+evoloco_add_test(plan_tracking_test SOURCES plan_tracking_test.cpp LIBS controller LABEL unit)
