@@ -88,7 +88,7 @@ void add_controller_options(po::options_description& o) {
       "track.extra_mass_kg", po::value<double>()->default_value(0.0, "0"),
       "kg, track scheme: declared mass beyond the model's (a payload); the plan's forces are "
       "scaled by (m + extra) / m, and the online estimate starts here at each walk")(
-      "track.mass_estimate_rate_per_m", po::value<double>()->default_value(1.0, "1"),
+      "track.mass_estimate_rate_per_m", po::value<double>()->default_value(0.0, "0"),
       "1/m, track scheme: online estimate of the extra mass from the vertical error in stance, "
       "d extra/dt = rate m (e_vz + lambda e_z) (plan normal force / m g); 0: off")(
       "track.mass_estimate_lambda_per_s", po::value<double>()->default_value(5.0, "5"),

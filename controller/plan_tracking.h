@@ -58,7 +58,7 @@ struct PlanTrackingParams {
   ///   normal forces / m  (plan minus measured COM; Y vanishes in flight),
   /// bounded to +-max_extra_mass_fraction m.
   double extra_mass_kg = 0;
-  double mass_estimate_rate_per_m = 0;  ///< 1/m; the controller's default is 1 (options)
+  double mass_estimate_rate_per_m = 0;  ///< 1/m; 0: off (also the controller's default)
   double mass_estimate_lambda_per_s = 5;
   double max_extra_mass_fraction = 0.5;
 };
