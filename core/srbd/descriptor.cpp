@@ -26,8 +26,7 @@ double cell_center_heading(int cell, int num_cells) {
 }
 
 double desired_yaw(double x, double y) {
-  const double theta = std::atan2(y, x);
-  return x >= 0 ? theta : wrap_angle(theta - std::numbers::pi);
+  return desired_yaw_of_heading(x, std::atan2(y, x));
 }
 
 double desired_yaw_of_heading(double x, double theta) {

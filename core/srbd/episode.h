@@ -74,9 +74,9 @@ struct EpisodeResult : EpisodeOutcome {
 double episode_fitness(const EpisodeSums& sums, double final_x, double final_y, int total_steps,
                        const FitnessWeights& w);
 /// episode_fitness with the heading theta = atan2(final_y, final_x) already computed (the
-/// batched evaluator has it for the cell): the same number without two more atan2 (its own and
-/// desired_yaw's). A copy of episode_fitness's expression, so that the scalar reference's code
-/// stays as it is; test EpisodeFitness.WithTheHeadingIsTheSameNumber.
+/// batched evaluator has it for the cell): the same number without recomputing it.
+/// episode_fitness is this with theta = atan2(final_y, final_x); test
+/// Fitness.WithTheHeadingIsTheSameNumber.
 double episode_fitness_with_heading(const EpisodeSums& sums, double final_x, double final_y,
                                     double theta, int total_steps, const FitnessWeights& w);
 // The same terms scored along a given heading theta (rad) instead of the episode's own: the

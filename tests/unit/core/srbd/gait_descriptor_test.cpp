@@ -125,7 +125,7 @@ TEST(Fitness, DistanceMinusWeightedPenalties) {
 }
 
 // The batched evaluator scores with the heading it already has (episode_fitness_with_heading):
-// the same number, bit for bit, as episode_fitness, which computes it again. Random sums and
+// the same number, bit for bit, as episode_fitness (which takes it from atan2). Random sums and
 // displacements in every quadrant (and on the axes), with and without the fall terms.
 TEST(Fitness, WithTheHeadingIsTheSameNumber) {
   std::mt19937_64 gen(17);
