@@ -1,5 +1,6 @@
 #include "controller/controller_options.h"
 
+#include <cmath>
 #include <sstream>
 
 #include "core/archive/archive_file.h"
@@ -295,6 +296,14 @@ ControllerParams controller_params(const Config& c, const RobotModel& robot,
   tr.stance_blend_s = c.get_in_range<double>("track.stance_blend_s", 0.0, 10.0);
   tr.max_extra_mass_fraction = c.get_in_range<double>("track.max_extra_mass_fraction", 0.0, 2.0);
   tr.extra_mass_kg = c.get_in_range<double>("track.extra_mass_kg", -1000.0, 1000.0);
+  // A declared payload beyond the estimate's bound would be clipped without a word: refuse it.
+  const double robot_mass_kg = robot.srbd_parameters().mass;
+  if (std::abs(tr.extra_mass_kg) > tr.max_extra_mass_fraction * robot_mass_kg) {
+    std::ostringstream why;
+    why << "is " << tr.extra_mass_kg << " kg, beyond track.max_extra_mass_fraction ("
+        << tr.max_extra_mass_fraction << ") of the robot's " << robot_mass_kg << " kg";
+    c.fail("track.extra_mass_kg", why.str());
+  }
   tr.mass_estimate_rate_per_m = c.get_in_range<double>("track.mass_estimate_rate_per_m", 0.0, 1e3);
   tr.mass_estimate_lambda_per_s =
       c.get_in_range<double>("track.mass_estimate_lambda_per_s", 0.0, 1e3);

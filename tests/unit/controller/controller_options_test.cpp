@@ -71,6 +71,11 @@ TEST(ControllerOptions, BadValuesNameTheKey) {
   EXPECT_NE(error_of({"--impedance.contact_feedforward=some"}).find("off, horizontal or full"),
             std::string::npos);
   EXPECT_NE(error_of({"--control.mode=fast"}).find("control.mode"), std::string::npos);
+  // A declared payload beyond the estimate's bound (half the robot's mass) is refused, not
+  // clipped; within it, it is read.
+  EXPECT_NE(error_of({"--track.extra_mass_kg=100"}).find("track.extra_mass_kg"), std::string::npos);
+  EXPECT_EQ(error_of({"--track.extra_mass_kg=6"}), "");
+  EXPECT_EQ(params({"--track.extra_mass_kg=6"}).tracking.extra_mass_kg, 6.0);
   EXPECT_EQ(error_of({}), "");
 }
 
