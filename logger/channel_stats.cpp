@@ -9,7 +9,9 @@ namespace evoloco {
 
 double ChannelStats::rate_hz() const {
   if (messages < 2 || last_utime <= first_utime) return 0.0;
-  return static_cast<double>(messages - 1) * 1e6 / static_cast<double>(last_utime - first_utime);
+  // In double: hostile receive times may be far enough apart to overflow int64.
+  return static_cast<double>(messages - 1) * 1e6 /
+         (static_cast<double>(last_utime) - static_cast<double>(first_utime));
 }
 
 ChannelStats& ChannelStatsTable::add(const std::string& channel, std::span<const uint8_t> payload,
@@ -35,7 +37,12 @@ ChannelStats& ChannelStatsTable::add(const std::string& channel, std::span<const
   if (const auto h = peek_header(payload)) {
     if (s.has_seq) {
       if (h->seq > s.last_seq) {
-        s.seq_gaps += h->seq - s.last_seq - 1;
+        // A hostile or corrupt seq may be anywhere in int64: the difference is taken unsigned
+        // (exact for seq > last_seq) and the count saturates instead of overflowing.
+        const uint64_t gap = static_cast<uint64_t>(h->seq) - static_cast<uint64_t>(s.last_seq) - 1;
+        const uint64_t room =
+            static_cast<uint64_t>(std::numeric_limits<int64_t>::max() - s.seq_gaps);
+        s.seq_gaps += static_cast<int64_t>(std::min(gap, room));
       } else {
         ++s.seq_resets;
       }
@@ -53,8 +60,9 @@ int64_t ChannelStatsTable::total_messages() const {
 }
 
 int64_t ChannelStatsTable::total_gaps() const {
-  int64_t n = 0;
-  for (const auto& [_, s] : channels_) n += s.seq_gaps;
+  int64_t n = 0;  // saturating, as each channel's count
+  for (const auto& [_, s] : channels_)
+    n += std::min(s.seq_gaps, std::numeric_limits<int64_t>::max() - n);
   return n;
 }
 
@@ -84,7 +92,11 @@ int64_t ChannelStatsTable::duration_us() const {
     first = std::min(first, s.first_utime);
     last = std::max(last, s.last_utime);
   }
-  return last >= first ? last - first : 0;
+  if (last < first) return 0;
+  // Saturates: hostile receive times may lie further apart than int64 holds.
+  const uint64_t span = static_cast<uint64_t>(last) - static_cast<uint64_t>(first);
+  return static_cast<int64_t>(
+      std::min(span, static_cast<uint64_t>(std::numeric_limits<int64_t>::max())));
 }
 
 void ChannelStatsTable::print(std::FILE* out) const {

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include "tests/unit/logger/sample_messages.h"
 
 namespace evoloco {
@@ -42,6 +44,22 @@ TEST(ChannelStats, RepeatedOrBackwardSeqIsAResetNotAGap) {
   const auto& s = t.channels().at("ROBOT_STATE");
   EXPECT_EQ(s.seq_gaps, 0);
   EXPECT_EQ(s.seq_resets, 2);
+}
+
+// A log's seq and receive times can be anything (a corrupt or crafted file; fuzz.log_reader
+// found the overflow): the counts saturate instead of overflowing.
+TEST(ChannelStats, ExtremeSeqsAndTimesSaturate) {
+  ChannelStatsTable t;
+  constexpr int64_t kMin = std::numeric_limits<int64_t>::min();
+  constexpr int64_t kMax = std::numeric_limits<int64_t>::max();
+  t.add("ROBOT_STATE", state(kMin), kMin);
+  t.add("ROBOT_STATE", state(84), kMax);
+  t.add("ROBOT_STATE", state(kMax), kMax);
+  const auto& s = t.channels().at("ROBOT_STATE");
+  EXPECT_EQ(s.seq_gaps, kMax);
+  EXPECT_EQ(t.total_gaps(), kMax);
+  EXPECT_EQ(t.duration_us(), kMax);
+  EXPECT_GT(s.rate_hz(), 0.0);
 }
 
 TEST(ChannelStats, ForeignPayloadsHaveNoSeq) {
