@@ -78,7 +78,8 @@ Controller::Controller(const RobotModel& robot, const ControllerParams& params)
       impedance_(robot, ImpedanceGains{params.kp, params.kd, params.gravity_compensation,
                                        params.torque_limit_scale}),
       srbd_(robot.srbd_parameters()),
-      tracker_(params.tracking, srbd_.mass, srbd_.inertia_com, srbd_.com_body, legs_) {
+      tracker_(params.tracking, srbd_.mass, srbd_.inertia_com, srbd_.com_body, legs_),
+      flight_(params.flight) {
   command_.num_joints = n_;
   for (auto* v : {&command_.tau_ff, &command_.q_des, &command_.qd_des, &command_.kp, &command_.kd})
     v->assign(n_, 0.0);
@@ -542,6 +543,9 @@ void Controller::start_walk(const robot_state_t& s, int cell) {
   }
   walk_ticks_ = 0;  // both paths: the closed-loop lag ring refills from this stand
   tracker_.reset(reference_->time_s());
+  const Gait& gait = world_->setup().gait;
+  flight_.reset((gait.cycle_steps - gait.swing_steps) * world_->setup().model.dt_s,
+                gait.swing_steps * world_->setup().model.dt_s);
   ik_base_.pos_world = reference_->sample().base_pos_world;
   ik_base_.rot_world = reference_->sample().base_rot_world;
   q_d_ = q_stand_;
@@ -600,15 +604,24 @@ void Controller::walk_tick(const robot_state_t& s) {
   if (track_plan) {
     std::array<bool, kMaxWbikLegs> robot_contact{};
     std::array<double, kMaxWbikLegs> progress{};
+    bool plan_flight = legs_ > 0;  // no foot of the plan on the ground
     for (int i = 0; i < legs_; ++i) {
       robot_contact[i] = s.foot_contact[i];
       progress[i] = ref.stance[i] ? 1.0 : reference_->swing_progress(i);
+      plan_flight = plan_flight && !ref.stance[i];
     }
-    tracker_.update(reference_->time_s(), ref, measured, robot_contact, progress);
+    if (flight_.enabled()) {
+      flight_.update(reference_->time_s(), plan_flight, ref.base_rot_world, measured.rot_world);
+      lean_plan(ref, flight_.lean_world(), flight_.lean_rate_world(), leaned_);
+    }
+    tracker_.update(reference_->time_s(), flight_.enabled() ? leaned_ : ref, measured,
+                    robot_contact, progress);
   }
+  // The trunk the legs are placed from: the plan's, leaned in flight gaits.
+  const ReferenceSample& plan = track_plan && flight_.enabled() ? leaned_ : ref;
   WbikTargets t;
-  t.base.pos_world = ref.base_pos_world;
-  t.base.rot_world = ref.base_rot_world;
+  t.base.pos_world = plan.base_pos_world;
+  t.base.rot_world = plan.base_rot_world;
   if (track_plan &&
       params_.tracking.stance_targets == PlanTrackingParams::StanceTargets::measured_base) {
     // The legs' targets from the measured trunk: the springs hold no trunk pose of their own.
@@ -623,7 +636,7 @@ void Controller::walk_tick(const robot_state_t& s) {
     t.foot_pos_world[i] = foot + Eigen::Vector3d(0, 0, robot_.legs()[i].foot_radius);
     foot_vel[i] = ref.foot_vel_world[i];
   }
-  track(t, ref.base_linvel_world, ref.base_angvel_world, foot_vel);
+  track(t, plan.base_linvel_world, plan.base_angvel_world, foot_vel);
   // Closed loop with the height fed back, or tracking the plan: the position targets no
   // longer carry the weight by the springs' deflection; the SRBD's normal forces must
   // (docs/controller.md).

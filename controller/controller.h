@@ -20,6 +20,7 @@
 
 #include "controller/cycle_library.h"
 #include "controller/drive.h"
+#include "controller/flight_compensation.h"
 #include "controller/impedance.h"
 #include "controller/plan_tracking.h"
 #include "controller/srbd_reference.h"
@@ -58,7 +59,10 @@ struct ControllerParams {
   /// is the plan; a PD wrench, corrected footholds and stance targets hold the robot on it).
   enum class ClosedLoopScheme { resync, track };
   ClosedLoopScheme closed_loop_scheme = ClosedLoopScheme::track;
-  PlanTrackingParams tracking;     ///< the track scheme's gains
+  PlanTrackingParams tracking;  ///< the track scheme's gains
+  /// The track scheme, gaits with a flight: the trunk lifts off turning so as to cancel the
+  /// rotation the legs' swing turns it by in flight (flight_compensation.h).
+  FlightCompensationParams flight;
   double max_tilt_rad = 0.8;       // fault beyond this trunk tilt
   double min_base_height_m = 0.2;  // fault below this trunk height
   double damping_kd = 2.0;         // N m s/rad, own damping command (when not relying on the robot)
@@ -167,6 +171,7 @@ class Controller {
   std::unique_ptr<SrbdReference> reference_;
   std::unique_ptr<SrbdReference> nominal_;  // closed loop: the open-loop plan (shadow)
   PlanTracker tracker_;                     // closed loop, scheme track
+  FlightCompensation flight_;               // closed loop, scheme track, flight gaits
   // Closed loop: the last measured states (ring), for closed_loop_lag_ticks.
   static constexpr int kMaxClosedLoopLag = 64;
   std::array<MeasuredBase, kMaxClosedLoopLag + 1> measured_ring_;
@@ -210,6 +215,7 @@ class Controller {
   BasePose ik_base_;
   // Stop: frozen base and feet, swing feet finish their splines.
   ReferenceSample stop_from_;
+  ReferenceSample leaned_;  // this tick's plan with the flight compensation's lean
   BasePose stop_base_goal_;
 };
 

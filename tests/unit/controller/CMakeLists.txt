@@ -8,3 +8,4 @@ evoloco_add_test(controller_options_test SOURCES controller_options_test.cpp LIB
 evoloco_add_test(closed_loop_identity_test SOURCES closed_loop_identity_test.cpp LIBS controller LABEL unit)
 evoloco_add_test(wrench_distribution_test SOURCES wrench_distribution_test.cpp LIBS controller LABEL unit)
 evoloco_add_test(plan_tracking_test SOURCES plan_tracking_test.cpp LIBS controller LABEL unit)
+evoloco_add_test(flight_compensation_test SOURCES flight_compensation_test.cpp LIBS controller LABEL unit)
