@@ -147,6 +147,9 @@ void Controller::set_archive(const archive_t& archive) {
     tracker_.set_swing_frame(archive.gait == "jump" ? PlanTrackingParams::SwingFrame::full
                                                     : PlanTrackingParams::SwingFrame::none);
   }
+  const double jump_kd = params_.tracking.jump_kd_orientation_per_s;
+  tracker_.set_kd_orientation(
+      archive.gait == "jump" && jump_kd >= 0 ? jump_kd : params_.tracking.kd_orientation_per_s);
 }
 
 int Controller::cell_for_heading(double heading_rad) const {

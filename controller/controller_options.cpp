@@ -59,6 +59,8 @@ void add_controller_options(po::options_description& o) {
       "track scheme: corrective moment = I (kp e_rot + kd e_angvel), world axes")(
       "track.kd_orientation_per_s", po::value<double>()->default_value(20.0),
       "track scheme: as kp_orientation")(
+      "track.jump_kd_orientation_per_s", po::value<double>()->default_value(60.0),
+      "track scheme: track.kd_orientation_per_s for jump archives (-1: the same)")(
       "track.friction_mu", po::value<double>()->default_value(0.6),
       "track scheme: friction pyramid of the corrected foot forces")(
       "track.normal_force_min_n", po::value<double>()->default_value(0.0),
@@ -268,6 +270,8 @@ ControllerParams controller_params(const Config& c, const RobotModel& robot,
   tr.kd_position_per_s = c.get_in_range<double>("track.kd_position_per_s", 0.0, 1e4);
   tr.kp_orientation_per_s2 = c.get_in_range<double>("track.kp_orientation_per_s2", 0.0, 1e5);
   tr.kd_orientation_per_s = c.get_in_range<double>("track.kd_orientation_per_s", 0.0, 1e4);
+  tr.jump_kd_orientation_per_s =
+      c.get_in_range<double>("track.jump_kd_orientation_per_s", -1.0, 1e4);
   tr.distribution.friction_mu = c.get_in_range<double>("track.friction_mu", 0.0, 10.0);
   tr.distribution.normal_force_min_n = c.get_in_range<double>("track.normal_force_min_n", 0.0, 1e4);
   tr.distribution.normal_force_max_n =

@@ -27,6 +27,10 @@ struct PlanTrackingParams {
   double kd_position_per_s = 0;
   double kp_orientation_per_s2 = 0;
   double kd_orientation_per_s = 0;
+  /// The orientation damping for jump archives, which the controller sets instead (< 0: the
+  /// same as kd_orientation_per_s). Measured: the hops' landings need about three times the
+  /// trot's (docs/results.md, "Flight compensation").
+  double jump_kd_orientation_per_s = -1;
   WrenchDistributionOptions distribution;
   /// Swing footholds move by gain_v (v_meas - v_plan) + gain_p (p_meas - p_plan) (COM, x y),
   /// bounded by max_foothold_shift_m; blended in over the swing (nothing moves at lift-off).
@@ -103,6 +107,7 @@ class PlanTracker {
   void set_swing_frame(PlanTrackingParams::SwingFrame frame) {
     params_.swing_from_measured = frame;
   }
+  void set_kd_orientation(double kd_per_s) { params_.kd_orientation_per_s = kd_per_s; }
 
  private:
   PlanTrackingParams params_;

@@ -98,6 +98,22 @@ TEST(PlanTracker, DeclaredExtraMassScalesThePlanForces) {
   EXPECT_EQ(tracker.extra_mass_kg(), 6.0);
 }
 
+// The orientation damping the controller sets per gait (jump: track.jump_kd_orientation_per_s)
+// is the one the corrective moment uses: M = I kd e_omega for a pure angular velocity error.
+TEST(PlanTracker, SetOrientationDampingScalesTheMoment) {
+  PlanTracker tracker = make_tracker(tracking_params(0.0));
+  tracker.reset(0);
+  const ReferenceSample plan = standing_plan();
+  MeasuredBase rolling = measured_at(plan, 0.5, 0);
+  rolling.angvel_body = {0.5, 0, 0};  // rad/s about x; the plan does not turn
+  tracker.update(1e-3, plan, rolling, kAllContact, kNoSwing);
+  EXPECT_NEAR(tracker.asked_moment_world().x(), 0.3 * 20 * -0.5, 1e-9);
+  tracker.set_kd_orientation(60);
+  tracker.update(2e-3, plan, rolling, kAllContact, kNoSwing);
+  EXPECT_NEAR(tracker.asked_moment_world().x(), 0.3 * 60 * -0.5, 1e-9);
+  EXPECT_EQ(tracker.params().kd_orientation_per_s, 60);
+}
+
 // A robot that never rises (stuck 0.2 m below its plan) winds the estimate up to its bound and
 // no further; a walk start puts it back to the declared value.
 TEST(PlanTracker, ExtraMassEstimateIsBoundedAndResetAtWalkStart) {
