@@ -159,14 +159,20 @@ struct UrdfFail {
   }
 };
 
-// The links from a foot up to (not including) the trunk, foot first.
+// The links from a foot up to (not including) the trunk, foot first. A hostile URDF can give
+// urdfdom a parent loop (found by fuzz.robot_urdf: the walk never ended and ran out of memory),
+// so a path longer than the model's link count is refused as one.
 std::vector<urdf::LinkConstSharedPtr> path_to_trunk(const urdf::LinkConstSharedPtr& foot_link,
-                                                    const std::string& trunk,
+                                                    const std::string& trunk, size_t num_links,
                                                     const UrdfFail& fail) {
   std::vector<urdf::LinkConstSharedPtr> path;
   for (auto link = foot_link; link->name != trunk; link = link->getParent()) {
     if (!link->getParent()) {
       fail("foot link '" + foot_link->name + "' is not below trunk '" + trunk + "'");
+    }
+    if (path.size() >= num_links) {
+      fail("the links above foot link '" + foot_link->name + "' form a loop (through '" +
+           link->name + "')");
     }
     path.push_back(link);
   }
@@ -226,7 +232,8 @@ RobotModel RobotModel::from_urdf_string(const std::string& xml, const std::strin
   for (const std::string& foot : feet) {
     const urdf::LinkConstSharedPtr foot_link = urdf->getLink(foot);
     if (!foot_link) fail("has no foot link '" + foot + "'");
-    const std::vector<urdf::LinkConstSharedPtr> path = path_to_trunk(foot_link, trunk, fail);
+    const std::vector<urdf::LinkConstSharedPtr> path =
+        path_to_trunk(foot_link, trunk, urdf->links_.size(), fail);
     LegInfo leg;
     leg.foot_link = foot;
     leg.foot_radius = sphere_radius(*foot_link);

@@ -98,9 +98,10 @@ TEST(RobotModel, ForwardKinematicsMatchesHandComputation) {
 
 // The mass is the sum of the URDF's link masses, 30.39 kg (base 16.79 + 4 x (1.42 + 1.63 +
 // 0.21 + 0.14)); the published whole-body figure is 30.42 kg. Published inertia: 0.882, 1.855,
-// 1.973 (the paper's SRBD) or 0.946, 1.945, 2.018 (towr). Our leg inertias are estimates and our stance is wider than the
-// paper's (feet at 0.45 m instead of 0.34 m), which puts more leg mass far out: the derived
-// inertia is within 35% of the published diagonal (docs/robot-model.md has the comparison).
+// 1.973 (the paper's SRBD) or 0.946, 1.945, 2.018 (towr). Our leg inertias are estimates and our
+// stance is wider than the paper's (feet at 0.45 m instead of 0.34 m), which puts more leg mass far
+// out: the derived inertia is within 35% of the published diagonal (docs/robot-model.md has the
+// comparison).
 TEST(RobotModel, DerivedMassAndInertiaAreCloseToThePublishedValues) {
   const SrbdParameters p = anymal().srbd_parameters();
   EXPECT_NEAR(p.mass, 30.39, 1e-9);  // the same golden value as srbd_model_test
@@ -154,6 +155,15 @@ TEST(RobotModel, MissingLinkIsNamed) {
   const std::string xml =
       replace(anymal_urdf(), "<link name=\"RH_SHANK\">", "<link name=\"RH_SHANKX\">");
   expect_error(xml, kFeet, "RH_SHANK");
+}
+
+TEST(RobotModel, ParentLoopIsNamed) {
+  // A joint whose parent is its own child link: urdfdom accepts it, and the walk from the foot
+  // to the trunk went round it until the memory ran out (found by fuzz.robot_urdf).
+  const std::string xml =
+      replace(anymal_urdf(), "<parent link=\"LH_THIGH\"/>", "<parent link=\"LH_SHANK\"/>");
+  expect_error(xml, kFeet, "form a loop");
+  expect_error(xml, kFeet, "LH_FOOT");
 }
 
 TEST(RobotModel, MissingFootOrTrunkIsNamed) {
