@@ -147,6 +147,15 @@ void Controller::set_archive(const archive_t& archive) {
     tracker_.set_swing_frame(archive.gait == "jump" ? PlanTrackingParams::SwingFrame::full
                                                     : PlanTrackingParams::SwingFrame::none);
   }
+  // A flight: a step of the cycle where every foot swings (the jump); only then is there a
+  // flight to compensate, and the plan is copied and leaned per tick.
+  flight_gait_ = false;
+  for (int k = 0; k < setup.gait.cycle_steps && !flight_gait_; ++k) {
+    bool all_swing = setup.gait.num_feet > 0;
+    for (int i = 0; i < setup.gait.num_feet; ++i)
+      all_swing = all_swing && setup.gait.in_swing(setup.gait.initial_phase[i] + k);
+    flight_gait_ = all_swing;
+  }
   const double jump_kd = params_.tracking.jump_kd_orientation_per_s;
   tracker_.set_kd_orientation(
       archive.gait == "jump" && jump_kd >= 0 ? jump_kd : params_.tracking.kd_orientation_per_s);
@@ -604,6 +613,9 @@ void Controller::walk_tick(const robot_state_t& s) {
     return;
   }
   const bool track_plan = tracking();
+  // The trunk tracked and the legs placed from: the plan's, leaned in flight gaits.
+  const bool leaning = track_plan && flight_gait_ && flight_.enabled();
+  const ReferenceSample& plan = leaning ? leaned_ : ref;
   if (track_plan) {
     std::array<bool, kMaxWbikLegs> robot_contact{};
     std::array<double, kMaxWbikLegs> progress{};
@@ -613,15 +625,12 @@ void Controller::walk_tick(const robot_state_t& s) {
       progress[i] = ref.stance[i] ? 1.0 : reference_->swing_progress(i);
       plan_flight = plan_flight && !ref.stance[i];
     }
-    if (flight_.enabled()) {
+    if (leaning) {
       flight_.update(reference_->time_s(), plan_flight, ref.base_rot_world, measured.rot_world);
       lean_plan(ref, flight_.lean_world(), flight_.lean_rate_world(), leaned_);
     }
-    tracker_.update(reference_->time_s(), flight_.enabled() ? leaned_ : ref, measured,
-                    robot_contact, progress);
+    tracker_.update(reference_->time_s(), plan, measured, robot_contact, progress);
   }
-  // The trunk the legs are placed from: the plan's, leaned in flight gaits.
-  const ReferenceSample& plan = track_plan && flight_.enabled() ? leaned_ : ref;
   WbikTargets t;
   t.base.pos_world = plan.base_pos_world;
   t.base.rot_world = plan.base_rot_world;

@@ -172,6 +172,7 @@ class Controller {
   std::unique_ptr<SrbdReference> nominal_;  // closed loop: the open-loop plan (shadow)
   PlanTracker tracker_;                     // closed loop, scheme track
   FlightCompensation flight_;               // closed loop, scheme track, flight gaits
+  bool flight_gait_ = false;  // the archive's gait has a flight: every foot in swing at once
   // Closed loop: the last measured states (ring), for closed_loop_lag_ticks.
   static constexpr int kMaxClosedLoopLag = 64;
   std::array<MeasuredBase, kMaxClosedLoopLag + 1> measured_ring_;
