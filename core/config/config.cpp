@@ -1,5 +1,7 @@
 #include "core/config/config.h"
 
+#include "core/config/option_error_text.h"
+
 #include <charconv>
 #include <cmath>
 #include <fstream>
@@ -86,7 +88,8 @@ bool Config::parse(int argc, const char* const argv[]) {
     cmdline = po::command_line_parser(argc, argv).options(all).style(style).run();
     po::store(cmdline, vm_);  // first store wins: the command line beats the file
   } catch (const po::error& e) {
-    throw ConfigError(std::string("on the command line: ") + e.what() + " (see --help)");
+    throw ConfigError(std::string("on the command line: ") + option_error_text(e) +
+                      " (see --help)");
   }
   for (const auto& opt : cmdline.options) origins_[opt.string_key] = "command line";
 
@@ -113,7 +116,7 @@ bool Config::parse(int argc, const char* const argv[]) {
       if (auto* u = dynamic_cast<const po::unknown_option*>(&e)) key = u->get_option_name();
       const int line = key.empty() ? 0 : find_line(config_file_, key);
       throw ConfigError(std::string("in ") + config_file_.string() +
-                        (line ? ":" + std::to_string(line) : "") + ": " + e.what());
+                        (line ? ":" + std::to_string(line) : "") + ": " + option_error_text(e));
     }
     for (const auto& opt : parsed.options) {
       if (origins_.count(opt.string_key)) continue;  // overridden on the command line
@@ -123,21 +126,22 @@ bool Config::parse(int argc, const char* const argv[]) {
     try {
       po::store(parsed, vm_);
     } catch (const po::error& e) {
+      const std::string text = option_error_text(e);
       std::string where = config_file_.string();
       for (const auto& opt : parsed.options) {
-        if (std::string(e.what()).find("'" + opt.string_key + "'") != std::string::npos ||
-            std::string(e.what()).find("--" + opt.string_key) != std::string::npos) {
+        if (text.find("'" + opt.string_key + "'") != std::string::npos ||
+            text.find("--" + opt.string_key) != std::string::npos) {
           where = origin(opt.string_key);
           break;
         }
       }
-      throw ConfigError(std::string("in ") + where + ": " + e.what());
+      throw ConfigError(std::string("in ") + where + ": " + text);
     }
   }
   try {
     po::notify(vm_);
   } catch (const po::error& e) {
-    throw ConfigError(std::string(e.what()) +
+    throw ConfigError(option_error_text(e) +
                       (config_file_.empty() ? "" : " (config " + config_file_.string() + ")"));
   }
   return true;
@@ -156,7 +160,7 @@ void Config::parse_ini_text(const std::string& text, const std::string& source,
             .run();
     po::store(cmdline, vm_);
   } catch (const po::error& e) {
-    throw ConfigError(std::string("override for ") + source + ": " + e.what());
+    throw ConfigError(std::string("override for ") + source + ": " + option_error_text(e));
   }
   for (const auto& opt : cmdline.options) origins_[opt.string_key] = "override";
   std::istringstream in(text);
@@ -168,7 +172,7 @@ void Config::parse_ini_text(const std::string& text, const std::string& source,
     po::store(parsed, vm_);
     po::notify(vm_);
   } catch (const po::error& e) {
-    throw ConfigError(std::string("in ") + source + ": " + e.what());
+    throw ConfigError(std::string("in ") + source + ": " + option_error_text(e));
   }
 }
 

@@ -1,5 +1,6 @@
 #include "core/robot/robot_model.h"
 
+#include "core/config/option_error_text.h"
 #include "core/robot/urdf_pose.h"
 
 #include <console_bridge/console.h>
@@ -117,7 +118,7 @@ RobotModel RobotModel::load(const fs::path& robot_ini) {
     po::store(po::parse_config_file(in, desc, false), vm);
     po::notify(vm);
   } catch (const po::error& e) {
-    throw RobotModelError("robot file '" + robot_ini.string() + "': " + e.what());
+    throw RobotModelError("robot file '" + robot_ini.string() + "': " + option_error_text(e));
   }
   std::vector<std::string> feet;
   {

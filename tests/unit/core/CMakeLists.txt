@@ -7,6 +7,8 @@ evoloco_add_test(leg_model_test SOURCES srbd/leg_model_test.cpp LIBS core test_s
 evoloco_add_test(policy_test SOURCES policy/policy_test.cpp LIBS core LABEL unit)
 evoloco_add_test(archive_file_test SOURCES archive/archive_file_test.cpp LIBS core LABEL unit)
 evoloco_add_test(config_test SOURCES config/config_test.cpp LIBS core LABEL unit)
+evoloco_add_test(option_error_text_test SOURCES config/option_error_text_test.cpp LIBS core
+                 LABEL unit)
 evoloco_add_test(robot_model_test SOURCES robot/robot_model_test.cpp LIBS core LABEL unit)
 evoloco_add_test(lcm_bus_test SOURCES transport/lcm_bus_test.cpp LIBS core LABEL unit)
 evoloco_add_test(message_codec_test SOURCES transport/message_codec_test.cpp

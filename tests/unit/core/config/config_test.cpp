@@ -82,6 +82,26 @@ TEST(Config, BadValueInFileNamesKeyValueAndFile) {
   EXPECT_NE(e.find(file + ":2"), std::string::npos) << e;
 }
 
+TEST(Config, PlaceholderTokensInAFileAreNamed) {
+  // Found by fuzz.config_ini: Boost's own message for this section never finished.
+  ScratchDir dir("config");
+  const std::string hostile(
+      "[%original_token%\x08\x00model\xbc]odel\xbc]\ndt=\x16"
+      "00$.21\n",
+      44);
+  const auto file = write(dir, "a.ini", hostile);
+  Fixture f({"--config", file});
+  const std::string e = error_of(f);
+  EXPECT_NE(e.find("%original_token%\\x08\\x00model"), std::string::npos) << e;
+  EXPECT_NE(e.find(file), std::string::npos) << e;
+  const auto value = write(dir, "b.ini", "[control]\nrate = %value%\n");
+  Fixture g({"--config", value});
+  const std::string v = error_of(g);
+  EXPECT_NE(v.find("control.rate"), std::string::npos) << v;
+  EXPECT_NE(v.find("%value%"), std::string::npos) << v;
+  EXPECT_NE(v.find(value + ":2"), std::string::npos) << v;
+}
+
 TEST(Config, MissingFileIsNamed) {
   Fixture f({"--config", "/nonexistent/x.ini"});
   const std::string e = error_of(f);
