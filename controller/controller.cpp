@@ -626,7 +626,8 @@ void Controller::walk_tick(const robot_state_t& s) {
       plan_flight = plan_flight && !ref.stance[i];
     }
     if (leaning) {
-      flight_.update(reference_->time_s(), plan_flight, ref.base_rot_world, measured.rot_world);
+      flight_.update(reference_->time_s(), plan_flight, ref.base_rot_world, measured.rot_world,
+                     ref.base_angvel_world, measured.rot_world * measured.angvel_body);
       lean_plan(ref, flight_.lean_world(), flight_.lean_rate_world(), leaned_);
     }
     tracker_.update(reference_->time_s(), plan, measured, robot_contact, progress);

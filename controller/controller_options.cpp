@@ -98,13 +98,16 @@ void add_controller_options(po::options_description& o) {
       "1/s, track scheme: weight of the height error against the vertical velocity error")(
       "track.max_extra_mass_fraction", po::value<double>()->default_value(0.5, "0.5"),
       "track scheme: bound of the extra mass (declared or estimated), fraction of the model's")(
-      "track.flight_compensation_gain", po::value<double>()->default_value(0.3, "0.3"),
-      "track scheme, gaits with a flight (jump): integral gain on the rotation each flight "
-      "turns the trunk beyond the plan's; the trunk lifts off turning to cancel it (0: off)")(
+      "track.flight_compensation_gain", po::value<double>()->default_value(0.7, "0.7"),
+      "track scheme, gaits with a flight (jump): gain of the law learning the rotation the "
+      "legs turn the trunk by in flight; the trunk lifts off turning to cancel it (0: off)")(
       "track.flight_compensation_max_rad", po::value<double>()->default_value(1.0, "1"),
       "track scheme: bound of the flight rotation compensated, rad")(
       "track.flight_compensation_lean_s", po::value<double>()->default_value(0.25, "0.25"),
       "track scheme: s before lift-off over which the trunk is given its lift-off rate")(
+      "track.flight_compensation_from_liftoff_rate", po::value<bool>()->default_value(true),
+      "track scheme: learn from what the legs turned in flight, each flight's rotation less "
+      "what the measured lift-off rate (beyond the plan's) turned (false: the whole rotation)")(
       "drive.continuous", po::value<bool>()->default_value(true),
       "walks go on gait cycle after gait cycle until stopped (false: one policy episode)")(
       "drive.resync", po::value<std::string>()->default_value("robot"),
@@ -310,6 +313,7 @@ ControllerParams controller_params(const Config& c, const RobotModel& robot,
   p.flight.gain = c.get_in_range<double>("track.flight_compensation_gain", 0.0, 1.0);
   p.flight.max_rad = c.get_in_range<double>("track.flight_compensation_max_rad", 0.0, 1.5);
   p.flight.lean_s = c.get_in_range<double>("track.flight_compensation_lean_s", 0.0, 1.0);
+  p.flight.from_liftoff_rate = c.get<bool>("track.flight_compensation_from_liftoff_rate");
   // A declared payload beyond the estimate's bound would be clipped without a word: refuse it.
   const double robot_mass_kg = robot.srbd_parameters().mass;
   if (std::abs(tr.extra_mass_kg) > tr.max_extra_mass_fraction * robot_mass_kg) {

@@ -9,7 +9,8 @@ namespace evoloco {
 void FlightCompensation::reset(double stance_s, double flight_s) {
   in_flight_ = false;
   seen_touchdown_ = false;
-  touchdown_t_s_ = 0;
+  touchdown_t_s_ = liftoff_t_s_ = 0;
+  liftoff_rate_error_.setZero();
   stance_s_ = stance_s;
   flight_s_ = flight_s;
   learnt_.setZero();
@@ -18,16 +19,27 @@ void FlightCompensation::reset(double stance_s, double flight_s) {
 }
 
 void FlightCompensation::update(double t_s, bool plan_flight, const Eigen::Matrix3d& plan_rot_world,
-                                const Eigen::Matrix3d& measured_rot_world) {
+                                const Eigen::Matrix3d& measured_rot_world,
+                                const Eigen::Vector3d& plan_angvel_world,
+                                const Eigen::Vector3d& measured_angvel_world) {
   if (!enabled()) return;
   if (plan_flight && !in_flight_) {  // lift-off
     plan_liftoff_ = plan_rot_world;
     measured_liftoff_ = measured_rot_world;
+    liftoff_rate_error_ = measured_angvel_world - plan_angvel_world;
+    liftoff_t_s_ = t_s;
   } else if (!plan_flight && in_flight_) {  // touch-down: what did this flight turn?
     const Eigen::Matrix3d turned_measured = measured_rot_world * measured_liftoff_.transpose();
     const Eigen::Matrix3d turned_plan = plan_rot_world * plan_liftoff_.transpose();
     const Eigen::Vector3d turned = rotation_log(turned_measured * turned_plan.transpose());
-    learnt_ -= params_.gain * turned;  // integral: what is still turned is asked for next time
+    if (params_.from_liftoff_rate) {
+      // What the legs turned; the compensation moves a gain's fraction of the way to its
+      // opposite (with the asked rate delivered exactly, the same step as the integral law).
+      const Eigen::Vector3d legs = turned - liftoff_rate_error_ * (t_s - liftoff_t_s_);
+      learnt_ += params_.gain * (-legs - learnt_);
+    } else {
+      learnt_ -= params_.gain * turned;  // integral: what is still turned is asked next time
+    }
     const double n = learnt_.norm();
     if (n > params_.max_rad) learnt_ *= params_.max_rad / n;
     touchdown_t_s_ = t_s;

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <vector>
 
 #include "controller/wbik.h"
 
@@ -23,7 +24,9 @@ struct Hops {
   std::vector<Eigen::Vector3d> lean_at_liftoff, measured_at_touchdown;
 };
 
-Hops hop(FlightCompensation& fc, const Eigen::Vector3d& legs_turn, int hops) {
+// `rate_errors[h]`: hop h lifts off with that rate (rad/s, world) beyond the one asked.
+Hops hop(FlightCompensation& fc, const Eigen::Vector3d& legs_turn, int hops,
+         const std::vector<Eigen::Vector3d>& rate_errors = {}) {
   fc.reset(kStanceS, kFlightS);
   Hops out;
   double t = 0;
@@ -40,9 +43,10 @@ Hops hop(FlightCompensation& fc, const Eigen::Vector3d& legs_turn, int hops) {
     }
     out.largest_lean.push_back(largest);
     out.lean_at_liftoff.push_back(fc.lean_world());
+    if (static_cast<size_t>(h) < rate_errors.size()) rate += rate_errors[h];
     const Eigen::Matrix3d liftoff = measured;
     for (int k = 0; k < kFlightTicks; ++k, t += kDt) {
-      fc.update(t, true, plan, measured);
+      fc.update(t, true, plan, measured, Eigen::Vector3d::Zero(), rate);
       EXPECT_EQ(fc.lean_world().norm(), 0.0) << "no lean in flight";
       const double flown_s = (k + 1) * kDt;
       measured = rotation_exp(legs_turn * flown_s / kFlightS + rate * flown_s) * liftoff;
@@ -82,6 +86,25 @@ TEST(FlightCompensation, LearnsTheLiftOffRateThatLandsOnThePlan) {
   const double rate = fc.learnt_world().norm() / kFlightS;
   EXPECT_LT(h.lean_at_liftoff.back().norm(), 0.01 * rate * p.lean_s);
   EXPECT_NEAR(h.largest_lean.back(), rate * p.lean_s * 4.0 / 27.0, 0.02 * rate * p.lean_s);
+}
+
+TEST(FlightCompensation, FromTheLiftOffRateTheStancesRateErrorsAreNotLearnt) {
+  // Each hop lifts off with another error in its rate, as the robot's stance does. Learning
+  // from what the legs turned, the compensation settles on the legs' rotation all the same;
+  // the integral law on the landing learns each error too.
+  const Eigen::Vector3d legs_turn(0.05, -0.3, 0.01);
+  std::vector<Eigen::Vector3d> errors;
+  for (int h = 0; h < 16; ++h) errors.emplace_back(0.0, (h % 3 - 1) * 0.6, (h % 2) * 0.2);
+  FlightCompensationParams p;
+  p.gain = 0.5;
+  p.from_liftoff_rate = true;
+  FlightCompensation from_rate(p);
+  hop(from_rate, legs_turn, 16, errors);
+  EXPECT_LT((from_rate.learnt_world() + legs_turn).norm(), 1e-3);
+  p.from_liftoff_rate = false;
+  FlightCompensation integral(p);
+  hop(integral, legs_turn, 16, errors);
+  EXPECT_GT((integral.learnt_world() + legs_turn).norm(), 0.02);
 }
 
 TEST(FlightCompensation, TheCompensationIsBoundedAndResets) {
