@@ -553,7 +553,8 @@ void Controller::start_walk(const robot_state_t& s, int cell) {
                       heading_yaw(measured.rot_world), 0.0);
     }
   }
-  walk_ticks_ = 0;  // both paths: the closed-loop lag ring refills from this stand
+  walk_ticks_ = 0;           // both paths: the closed-loop lag ring refills from this stand
+  plan_clock_offset_s_ = 0;  // after the first start: a stopped walk's reference still runs
   tracker_.reset(reference_->time_s());
   const Gait& gait = world_->setup().gait;
   flight_.reset((gait.cycle_steps - gait.swing_steps) * world_->setup().model.dt_s,
@@ -626,8 +627,9 @@ void Controller::walk_tick(const robot_state_t& s) {
       plan_flight = plan_flight && !ref.stance[i];
     }
     if (leaning) {
-      flight_.update(reference_->time_s(), plan_flight, ref.base_rot_world, measured.rot_world,
-                     ref.base_angvel_world, measured.rot_world * measured.angvel_body);
+      flight_.update(plan_clock_offset_s_ + reference_->time_s(), plan_flight, ref.base_rot_world,
+                     measured.rot_world, ref.base_angvel_world,
+                     measured.rot_world * measured.angvel_body);
       lean_plan(ref, flight_.lean_world(), flight_.lean_rate_world(), leaned_);
     }
     tracker_.update(reference_->time_s(), plan, measured, robot_contact, progress);
@@ -868,6 +870,9 @@ void Controller::restart_cycle(int cell, int cycle, const MeasuredBase& measured
     }
   }
   walk_entry_ = cycle;  // before the starts: it decides closed loop (drive.closed_loop_gaits)
+  // The plan's clock restarts with the cycle; what keeps time across cycles (the flight
+  // compensation's lift-off and touch-down) reads it with the cycles before added.
+  if (reference_->running()) plan_clock_offset_s_ += reference_->time_s();
   const std::span<const float> params(archive_->cells[cell].params);
   reference_->start_from(params, e, anchor.x(), anchor.y(), anchor_yaw,
                          resynchronising() ? params_.closed_loop_gain : 0.0,

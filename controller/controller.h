@@ -193,6 +193,7 @@ class Controller {
   double hold_yaw_rad_ = 0;         // the yaw the walk started with (drive.yaw_hold_weight)
   double heading_since_s_ = 0;      // walk time when the asked heading last changed much
   double walk_time_s_ = 0;          // s since the walk started
+  double plan_clock_offset_s_ = 0;  // s, the plan times of the cycles before this one
   Eigen::Vector2d goal_ = Eigen::Vector2d::Zero();
   bool has_goal_yaw_ = false;
   double goal_yaw_rad_ = 0;
