@@ -9,6 +9,7 @@
 #include "tools/robustness/robustness_options.h"
 #include "tools/robustness/robustness_suite.h"
 #include "tools/tracking/track_setup.h"
+#include "tools/tracking/tracking_files.h"
 
 namespace fs = std::filesystem;
 
@@ -62,6 +63,11 @@ int main(int argc, char** argv) {
     doc["closed_loop_gain"] = setup.ctrl_params.closed_loop_gain;
     const fs::path json = setup.out_dir / "robustness.json";
     evoloco::write_json_file(json, doc);
+    if (o.walk.trace_every > 0) {
+      for (const auto& r : results)
+        evoloco::write_traces(setup.out_dir / "trace" / (r.scenario + "-" + r.loop), r.cells);
+      std::printf("  wrote %zu traces to %s\n", walks, (setup.out_dir / "trace").c_str());
+    }
     std::cout << evoloco::robustness_table(results, o.scenarios);
     std::printf("evoloco-robustness: %.0f s; wrote %s (figure: scripts/plot-robustness %s)\n",
                 std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(),

@@ -1,6 +1,7 @@
 #include "tools/robustness/robustness_options.h"
 
 #include <algorithm>
+#include <cmath>
 #include <sstream>
 
 namespace evoloco {
@@ -12,7 +13,10 @@ void add_robustness_options(po::options_description& options) {
       "scenarios to run: all, or a list of names (--list-scenarios)")(
       "list-scenarios", po::bool_switch(), "print the scenarios and exit")(
       "loop", po::value<std::string>()->default_value("both"), "open, closed or both")(
-      "seed", po::value<int>()->default_value(1), "seed of the sensor noise and command losses");
+      "seed", po::value<int>()->default_value(1), "seed of the sensor noise and command losses")(
+      "trace", po::value<bool>()->default_value(false),
+      "also write DIR/trace/SCENARIO-LOOP/cell_NNN.csv: reference and robot trunk at 100 Hz "
+      "(to see how a walk fell)");
 }
 
 RobustnessOptions robustness_options(const Config& cfg, const TrackSetup& setup,
@@ -21,6 +25,9 @@ RobustnessOptions robustness_options(const Config& cfg, const TrackSetup& setup,
   o.walk.walk_s = setup.walk_s;
   o.walk.physics_per_tick = setup.physics_per_tick;
   o.threads = setup.threads;
+  if (cfg.get<bool>("trace")) {
+    o.walk.trace_every = std::max(1, static_cast<int>(std::lround(0.01 / setup.ctrl_params.dt_s)));
+  }
   o.seed = static_cast<uint64_t>(cfg.get_in_range<int>("seed", 0, 2'000'000'000));
   const std::string loop = cfg.get<std::string>("loop");
   if (loop == "open" || loop == "both") o.closed_loop.push_back(false);

@@ -5,6 +5,8 @@
 #include <chrono>
 #include <fstream>
 #include <set>
+#include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -103,12 +105,17 @@ TEST_F(RobustnessProcess, ClosedLoopEndsNearerItsPlanThanOpenLoopAfterAPush) {
   // own plans fall at 6.7-8 s). The track scheme holds the robot on the plan: it must end
   // nearer it than open loop, whose joint springs keep the displacement a push leaves.
   const auto out = dir_->path() / "push";
-  Subprocess suite(
-      {testing::bin_path("evoloco-robustness").string(), "--config",
-       testing::source_path("config/track.ini").string(), "--archive", archive(), "--out",
-       out.string(), "--cells", "0 60 120", "--scenarios", "push_100N_left", "--loop", "both",
-       "--walk_s", "6.5", "--reference.closed_loop_scheme", "track", "--threads", "2"},
-      dir_->path() / "push.log");
+  std::vector<std::string> args{testing::bin_path("evoloco-robustness").string(),
+                                "--config",
+                                testing::source_path("config/track.ini").string(),
+                                "--archive",
+                                archive(),
+                                "--out",
+                                out.string()};
+  args.insert(args.end(), {"--cells", "0 60 120", "--scenarios", "push_100N_left", "--loop", "both",
+                           "--walk_s", "6.5", "--reference.closed_loop_scheme", "track",
+                           "--threads", "2", "--trace", "true"});
+  Subprocess suite(args, dir_->path() / "push.log");
   ASSERT_EQ(suite.wait_for(300s).value_or(-1), 0) << testing::read_text(dir_->path() / "push.log");
   const nlohmann::json doc = read_json(out / "robustness.json");
   ASSERT_EQ(doc["scenarios"].size(), 2u);
@@ -123,6 +130,29 @@ TEST_F(RobustnessProcess, ClosedLoopEndsNearerItsPlanThanOpenLoopAfterAPush) {
   ASSERT_GE(open_ratio, 0);
   ASSERT_GE(closed_ratio, 0);
   EXPECT_LT(closed_ratio, 0.5 * open_ratio) << "open " << open_ratio << ", closed " << closed_ratio;
+
+  // --trace: one file per walk under trace/SCENARIO-LOOP; a closed-loop walk that stayed up
+  // has a row every 10 ms to its end.
+  for (const std::string loop : {"open", "closed"}) {
+    for (const std::string cell : {"000", "060", "120"}) {
+      const auto trace = out / "trace" / ("push_100N_left-" + loop) / ("cell_" + cell + ".csv");
+      std::ifstream f(trace);
+      ASSERT_TRUE(f.good()) << trace;
+      std::string line;
+      std::getline(f, line);
+      EXPECT_EQ(line.rfind("t_s,ref_x,", 0), 0u) << trace;
+      int rows = 0;
+      double last_t = -1;
+      while (std::getline(f, line)) {
+        ++rows;
+        last_t = std::stod(line.substr(0, line.find(',')));
+      }
+      if (loop == "closed") {
+        EXPECT_GE(rows, 640) << trace;
+        EXPECT_GT(last_t, 6.4) << trace;
+      }
+    }
+  }
 }
 
 }  // namespace
