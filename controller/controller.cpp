@@ -156,9 +156,11 @@ void Controller::set_archive(const archive_t& archive) {
       all_swing = all_swing && setup.gait.in_swing(setup.gait.initial_phase[i] + k);
     flight_gait_ = all_swing;
   }
+  // A jump archive's orientation damping is jump_kd_orientation_per_s on every axis.
   const double jump_kd = params_.tracking.jump_kd_orientation_per_s;
-  tracker_.set_kd_orientation(
-      archive.gait == "jump" && jump_kd >= 0 ? jump_kd : params_.tracking.kd_orientation_per_s);
+  const bool jump = archive.gait == "jump" && jump_kd >= 0;
+  tracker_.set_kd_orientation(jump ? jump_kd : params_.tracking.kd_orientation_per_s,
+                              jump ? -1.0 : params_.tracking.kd_tilt_per_s);
 }
 
 int Controller::cell_for_heading(double heading_rad) const {

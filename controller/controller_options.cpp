@@ -61,6 +61,9 @@ void add_controller_options(po::options_description& o) {
       "track scheme: as kp_orientation")(
       "track.jump_kd_orientation_per_s", po::value<double>()->default_value(60.0),
       "track scheme: track.kd_orientation_per_s for jump archives (-1: the same)")(
+      "track.kd_tilt_per_s", po::value<double>()->default_value(40.0),
+      "track scheme: damping of the roll and pitch rate errors alone (world x, y), archives "
+      "other than jump; -1: track.kd_orientation_per_s")(
       "track.friction_mu", po::value<double>()->default_value(0.6),
       "track scheme: friction pyramid of the corrected foot forces")(
       "track.normal_force_min_n", po::value<double>()->default_value(0.0),
@@ -275,6 +278,7 @@ ControllerParams controller_params(const Config& c, const RobotModel& robot,
   tr.kd_orientation_per_s = c.get_in_range<double>("track.kd_orientation_per_s", 0.0, 1e4);
   tr.jump_kd_orientation_per_s =
       c.get_in_range<double>("track.jump_kd_orientation_per_s", -1.0, 1e4);
+  tr.kd_tilt_per_s = c.get_in_range<double>("track.kd_tilt_per_s", -1.0, 1e4);
   tr.distribution.friction_mu = c.get_in_range<double>("track.friction_mu", 0.0, 10.0);
   tr.distribution.normal_force_min_n = c.get_in_range<double>("track.normal_force_min_n", 0.0, 1e4);
   tr.distribution.normal_force_max_n =

@@ -75,9 +75,11 @@ void PlanTracker::update(double t_s, const ReferenceSample& plan, const Measured
   asked_force_ =
       mass_kg_ * (p.kp_position_per_s2 * error_.com_pos + p.kd_position_per_s * error_.com_vel);
   if (extra_mass_kg_ != 0) asked_force_ *= mass_scale;
-  asked_moment_ =
-      R_m * inertia_com_body_ * R_m.transpose() *
-      (p.kp_orientation_per_s2 * error_.rotation + p.kd_orientation_per_s * error_.angvel);
+  const double kd_tilt = p.kd_tilt_per_s >= 0 ? p.kd_tilt_per_s : p.kd_orientation_per_s;
+  const Eigen::Vector3d damping(kd_tilt * error_.angvel.x(), kd_tilt * error_.angvel.y(),
+                                p.kd_orientation_per_s * error_.angvel.z());
+  asked_moment_ = R_m * inertia_com_body_ * R_m.transpose() *
+                  (p.kp_orientation_per_s2 * error_.rotation + damping);
   std::array<Eigen::Vector3d, kMaxWbikLegs> lever;
   lever.fill(Eigen::Vector3d::Zero());
   for (int i = 0; i < num_feet_; ++i) {

@@ -31,6 +31,12 @@ struct PlanTrackingParams {
   /// same as kd_orientation_per_s). Measured: the hops' landings need about three times the
   /// trot's (docs/results.md, "Flight compensation").
   double jump_kd_orientation_per_s = -1;
+  /// The damping of the roll and pitch rate errors (about the world x and y axes) alone;
+  /// < 0: kd_orientation_per_s. Not for jump archives (jump_kd_orientation_per_s damps
+  /// every axis). Measured: a pushed trot needs about three times the tilt
+  /// damping, while more yaw damping fights the heading hold of continuous walks
+  /// (docs/results.md, "Tilt damping").
+  double kd_tilt_per_s = -1;
   WrenchDistributionOptions distribution;
   /// Swing footholds move by gain_v (v_meas - v_plan) + gain_p (p_meas - p_plan) (COM, x y),
   /// bounded by max_foothold_shift_m; blended in over the swing (nothing moves at lift-off).
@@ -107,7 +113,11 @@ class PlanTracker {
   void set_swing_frame(PlanTrackingParams::SwingFrame frame) {
     params_.swing_from_measured = frame;
   }
-  void set_kd_orientation(double kd_per_s) { params_.kd_orientation_per_s = kd_per_s; }
+  /// The orientation damping (and that of tilt alone, < 0: the same) for the archive's gait.
+  void set_kd_orientation(double kd_per_s, double kd_tilt_per_s) {
+    params_.kd_orientation_per_s = kd_per_s;
+    params_.kd_tilt_per_s = kd_tilt_per_s;
+  }
 
  private:
   PlanTrackingParams params_;

@@ -108,10 +108,25 @@ TEST(PlanTracker, SetOrientationDampingScalesTheMoment) {
   rolling.angvel_body = {0.5, 0, 0};  // rad/s about x; the plan does not turn
   tracker.update(1e-3, plan, rolling, kAllContact, kNoSwing);
   EXPECT_NEAR(tracker.asked_moment_world().x(), 0.3 * 20 * -0.5, 1e-9);
-  tracker.set_kd_orientation(60);
+  tracker.set_kd_orientation(60, -1);
   tracker.update(2e-3, plan, rolling, kAllContact, kNoSwing);
   EXPECT_NEAR(tracker.asked_moment_world().x(), 0.3 * 60 * -0.5, 1e-9);
   EXPECT_EQ(tracker.params().kd_orientation_per_s, 60);
+}
+
+// track.kd_tilt_per_s damps the roll and pitch rate errors alone; the yaw rate error keeps
+// kd_orientation_per_s (more yaw damping fights the heading hold of continuous walks).
+TEST(PlanTracker, TiltDampingLeavesTheYawDamping) {
+  PlanTracker tracker = make_tracker(tracking_params(0.0));
+  tracker.reset(0);
+  tracker.set_kd_orientation(20, 40);
+  const ReferenceSample plan = standing_plan();
+  MeasuredBase turning = measured_at(plan, 0.5, 0);
+  turning.angvel_body = {0.5, -0.25, 0.5};  // rad/s; the plan does not turn, the trunk is level
+  tracker.update(1e-3, plan, turning, kAllContact, kNoSwing);
+  EXPECT_NEAR(tracker.asked_moment_world().x(), 0.3 * 40 * -0.5, 1e-9);
+  EXPECT_NEAR(tracker.asked_moment_world().y(), 0.6 * 40 * 0.25, 1e-9);  // I = diag(0.3, 0.6, 0.6)
+  EXPECT_NEAR(tracker.asked_moment_world().z(), 0.6 * 20 * -0.5, 1e-9);
 }
 
 // A robot that never rises (stuck 0.2 m below its plan) winds the estimate up to its bound and
