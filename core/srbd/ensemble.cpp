@@ -57,6 +57,15 @@ EpisodeResult combine_ensemble(std::span<const EpisodeResult> m, const EpisodeRu
   r.steps = 0;
   for (const EpisodeResult& e : m) r.steps += e.steps;
   if (!r.valid) return r;
+  if (how == EnsembleFitness::nominal) {
+    // The nominal fitness as a single episode's (its own fall_event included); each perturbed
+    // member that fell (or was not finite) pays fall_event, or once for all with fall = any.
+    int fell = 0;
+    for (size_t k = 1; k < m.size(); ++k) fell += !m[k].valid || m[k].sums.fallen_steps > 0;
+    const bool nominal_fell = m[0].sums.fallen_steps > 0;
+    r.fitness = m[0].fitness - w.fall_event * (each ? fell : (fell > 0 && !nominal_fell));
+    return r;
+  }
   const double theta = m[0].heading;
   bool any_fell = false;
   double sum = 0, worst = 0;

@@ -32,6 +32,9 @@ EpisodeResult run_perturbed_episode(const PolicyRunner& runner, const Perturbati
 /// fall_event once when any member fell. An invalid nominal episode makes the result invalid.
 /// steps is the sum over the members. K = 1 returns member 0 unchanged.
 /// With fall = each, every member keeps its own fall_event inside the mean (or worst) instead.
+/// With how = nominal the fitness is the nominal episode's own (fall_event included if it
+/// fell), less fall_event for every perturbed member that fell (fall = each) or once if any
+/// did and the nominal one did not (fall = any).
 EpisodeResult combine_ensemble(std::span<const EpisodeResult> members, const EpisodeRules& rules,
                                const FitnessWeights& weights, EnsembleFitness how,
                                EnsembleFall fall = EnsembleFall::any);

@@ -76,7 +76,8 @@ void add_robust_options(po::options_description& o) {
       "robust.seed", po::value<uint64_t>()->default_value(0),
       "mixed into every genome's perturbation stream")(
       "robust.fitness", po::value<std::string>()->default_value("mean"),
-      "mean | worst: how the ensemble's fitnesses combine")(
+      "mean | worst: how the ensemble's fitnesses combine | nominal: the nominal episode's "
+      "fitness; a perturbed episode that falls costs fitness.fall_event")(
       "robust.fall", po::value<std::string>()->default_value("any"),
       "any: fitness.fall_event once if any episode fell | each: every episode pays its own");
   for (const Key& k : kKeys) {
@@ -95,8 +96,10 @@ RobustOptions robust_options(const Config& c) {
     r.fitness = EnsembleFitness::mean;
   else if (f == "worst")
     r.fitness = EnsembleFitness::worst;
+  else if (f == "nominal")
+    r.fitness = EnsembleFitness::nominal;
   else
-    c.fail("robust.fitness", "must be 'mean' or 'worst'");
+    c.fail("robust.fitness", "must be 'mean', 'worst' or 'nominal'");
   const auto fall = c.get<std::string>("robust.fall");
   if (fall == "any")
     r.fall = EnsembleFall::any;

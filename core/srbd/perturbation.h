@@ -28,7 +28,9 @@ struct Range {
   bool zero() const { return lo == 0 && hi == 0; }
 };
 
-enum class EnsembleFitness { mean, worst };
+/// mean or worst of the members' fitnesses; nominal: the nominal episode's fitness, the
+/// perturbed members paying only for their falls (their distance does not count).
+enum class EnsembleFitness { mean, worst, nominal };
 /// How falls of the ensemble pay fitness.fall_event: once if any member fell (any), or each
 /// member its own, in the mean or worst like its other terms (each).
 enum class EnsembleFall { any, each };

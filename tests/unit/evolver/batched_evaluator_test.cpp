@@ -225,9 +225,10 @@ TEST(BatchedEvaluator, AgreesWithScalarForEveryOption) {
          s.robust.push_time = {0.3, 1.5};
          s.robust.push_duration = {0.1, 0.2};
        }},
-      {"robust K 4: model error",
+      {"robust K 4: model error, nominal fitness",
        [](SrbdSetup& s) {
          s.robust.episodes = 4;
+         s.robust.fitness = EnsembleFitness::nominal;  // falls of the perturbed ones only
          s.robust.mass = {0.8, 1.3};
          s.robust.inertia = {0.7, 1.3};
          s.robust.com_offset = {0, 0.05};

@@ -216,14 +216,26 @@ TEST(Ensemble, CombinesAsDocumented) {
   EXPECT_NEAR(combine_ensemble(three, rules, w, EnsembleFitness::mean).fitness,
               (3.0 + 2 * f_fell) / 3 - w.fall_event, 1e-12);
   // fall = each: every member pays its own fall_event inside the mean.
+  EXPECT_NEAR(combine_ensemble(three, rules, w, EnsembleFitness::mean, EnsembleFall::each).fitness,
+              (3.0 + 2 * (f_fell - w.fall_event)) / 3, 1e-12);
+  // fitness = nominal: the nominal episode's fitness; perturbed members count by their falls
+  // only (the sideways one's distance does not), fall_event once (any) or per member (each).
+  EXPECT_DOUBLE_EQ(combine_ensemble(two, rules, w, EnsembleFitness::nominal).fitness, 3.0);
+  EXPECT_NEAR(combine_ensemble(three, rules, w, EnsembleFitness::nominal).fitness,
+              3.0 - w.fall_event, 1e-12);
   EXPECT_NEAR(
-      combine_ensemble(three, rules, w, EnsembleFitness::mean, EnsembleFall::each).fitness,
-      (3.0 + 2 * (f_fell - w.fall_event)) / 3, 1e-12);
+      combine_ensemble(three, rules, w, EnsembleFitness::nominal, EnsembleFall::each).fitness,
+      3.0 - 2 * w.fall_event, 1e-12);
+  const EpisodeResult fell_first[] = {fell, fell};  // the nominal fall is paid once (any)
+  EXPECT_NEAR(combine_ensemble(fell_first, rules, w, EnsembleFitness::nominal).fitness,
+              fell.fitness, 1e-12);
   // A non-finite member counts as a fall at once.
   EpisodeResult bad;
   const EpisodeResult with_bad[] = {nominal, bad};
   EXPECT_NEAR(combine_ensemble(with_bad, rules, w, EnsembleFitness::mean).fitness,
               (3.0 - w.fall) / 2 - w.fall_event, 1e-12);
+  EXPECT_NEAR(combine_ensemble(with_bad, rules, w, EnsembleFitness::nominal).fitness,
+              3.0 - w.fall_event, 1e-12);
   // An invalid nominal episode: invalid.
   const EpisodeResult bad_first[] = {bad, nominal};
   EXPECT_FALSE(combine_ensemble(bad_first, rules, w, EnsembleFitness::mean).valid);
