@@ -33,9 +33,9 @@ struct PlanTrackingParams {
   double jump_kd_orientation_per_s = -1;
   /// The damping of the roll and pitch rate errors (about the world x and y axes) alone;
   /// < 0: kd_orientation_per_s. Not for jump archives (jump_kd_orientation_per_s damps
-  /// every axis). Measured: a pushed trot needs about three times the tilt
-  /// damping, while more yaw damping fights the heading hold of continuous walks
-  /// (docs/results.md, "Tilt damping").
+  /// every axis). Measured: a pushed trot needs about twice the tilt damping, while more
+  /// yaw damping fights the heading hold of continuous walks (docs/results.md, "Tilt
+  /// damping").
   double kd_tilt_per_s = -1;
   WrenchDistributionOptions distribution;
   /// Swing footholds move by gain_v (v_meas - v_plan) + gain_p (p_meas - p_plan) (COM, x y),
