@@ -630,8 +630,7 @@ void Controller::walk_tick(const robot_state_t& s) {
     }
     if (leaning) {
       flight_.update(plan_clock_offset_s_ + reference_->time_s(), plan_flight, ref.base_rot_world,
-                     measured.rot_world, ref.base_angvel_world,
-                     measured.rot_world * measured.angvel_body);
+                     measured.rot_world, ref.base_angvel_world, measured.angvel_body);
       lean_plan(ref, flight_.lean_world(), flight_.lean_rate_world(), leaned_);
     }
     tracker_.update(reference_->time_s(), plan, measured, robot_contact, progress);

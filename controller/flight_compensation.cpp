@@ -21,12 +21,12 @@ void FlightCompensation::reset(double stance_s, double flight_s) {
 void FlightCompensation::update(double t_s, bool plan_flight, const Eigen::Matrix3d& plan_rot_world,
                                 const Eigen::Matrix3d& measured_rot_world,
                                 const Eigen::Vector3d& plan_angvel_world,
-                                const Eigen::Vector3d& measured_angvel_world) {
+                                const Eigen::Vector3d& measured_angvel_body) {
   if (!enabled()) return;
   if (plan_flight && !in_flight_) {  // lift-off
     plan_liftoff_ = plan_rot_world;
     measured_liftoff_ = measured_rot_world;
-    liftoff_rate_error_ = measured_angvel_world - plan_angvel_world;
+    liftoff_rate_error_ = measured_rot_world * measured_angvel_body - plan_angvel_world;
     liftoff_t_s_ = t_s;
   } else if (!plan_flight && in_flight_) {  // touch-down: what did this flight turn?
     const Eigen::Matrix3d turned_measured = measured_rot_world * measured_liftoff_.transpose();

@@ -18,8 +18,10 @@
 namespace evoloco {
 
 struct FlightCompensationParams {
-  /// Fraction of each flight's rotation beyond the plan's that is added to the compensation
-  /// (0: off, the struct's default; the controller's track.flight_compensation_gain is 0.3).
+  /// The learning gain (0: off, the struct's default; the controller's
+  /// track.flight_compensation_gain is 0.7): with from_liftoff_rate, the fraction of the way
+  /// to the last flight's figure; without, the fraction of each flight's rotation beyond the
+  /// plan's that is added to the compensation.
   double gain = 0;
   /// rad, bound on the rotation compensated per flight.
   double max_rad = 1.0;
@@ -41,11 +43,11 @@ class FlightCompensation {
   void reset(double stance_s, double flight_s);
 
   /// One tick, before the plan is tracked. `plan_flight`: no foot of the plan in stance. The
-  /// angular velocities (rad/s, world; the plan's without the lean) are read at lift-off.
+  /// angular velocities (rad/s; the plan's in the world without the lean, the measured one in
+  /// the body) are read at lift-off only.
   void update(double t_s, bool plan_flight, const Eigen::Matrix3d& plan_rot_world,
-              const Eigen::Matrix3d& measured_rot_world,
-              const Eigen::Vector3d& plan_angvel_world = Eigen::Vector3d::Zero(),
-              const Eigen::Vector3d& measured_angvel_world = Eigen::Vector3d::Zero());
+              const Eigen::Matrix3d& measured_rot_world, const Eigen::Vector3d& plan_angvel_world,
+              const Eigen::Vector3d& measured_angvel_body);
 
   /// The lean to apply to the plan's trunk now: a rotation vector (world axes) about the COM,
   /// and its rate (rad/s, world).

@@ -36,7 +36,7 @@ Hops hop(FlightCompensation& fc, const Eigen::Vector3d& legs_turn, int hops,
     double largest = 0;
     Eigen::Vector3d rate = Eigen::Vector3d::Zero();
     for (int k = 0; k < kStanceTicks; ++k, t += kDt) {
-      fc.update(t, false, plan, measured);
+      fc.update(t, false, plan, measured, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
       measured = rotation_exp(fc.lean_world()) * plan;  // the stance follows the lean
       rate = fc.lean_rate_world();
       largest = std::max(largest, fc.lean_world().norm());
@@ -46,7 +46,7 @@ Hops hop(FlightCompensation& fc, const Eigen::Vector3d& legs_turn, int hops,
     if (static_cast<size_t>(h) < rate_errors.size()) rate += rate_errors[h];
     const Eigen::Matrix3d liftoff = measured;
     for (int k = 0; k < kFlightTicks; ++k, t += kDt) {
-      fc.update(t, true, plan, measured, Eigen::Vector3d::Zero(), rate);
+      fc.update(t, true, plan, measured, Eigen::Vector3d::Zero(), measured.transpose() * rate);
       EXPECT_EQ(fc.lean_world().norm(), 0.0) << "no lean in flight";
       const double flown_s = (k + 1) * kDt;
       measured = rotation_exp(legs_turn * flown_s / kFlightS + rate * flown_s) * liftoff;
