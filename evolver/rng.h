@@ -2,6 +2,7 @@
 // A small, portable random generator (xoshiro256**, seeded by SplitMix64) with our own
 // uniform and normal draws, so a seed gives the same numbers on every platform and library.
 // Streams are derived from (seed, generation, index): each individual of a batch has its own.
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -18,6 +19,15 @@ struct ZigguratTables {
   static constexpr double kV = 9.91256303526217e-3;
   std::array<double, kBlocks + 1> x{};
   std::array<double, kBlocks> ratio{};
+  /// The wedge test without exp for most draws. A wedge draw at |x| in block i (1 ..
+  /// kBlocks - 1, |x| in [a, b] = [x[i + 1], x[i]]) is accepted iff its uniform U exceeds
+  /// g(|x|) = (e^(-a^2/2) - e^(-x^2/2)) / (e^(-a^2/2) - e^(-b^2/2)), which rises with |x|;
+  /// wedge_g[i][k] is g at a + k (b - a) / kWedgeSteps, so a U above the next point or below
+  /// this one decides the draw as the exact test would (docs/evolver.md, "The mutation's
+  /// normals"). Why: the two exp of the exact test were a quarter of the mutation's normals.
+  static constexpr int kWedgeSteps = 32;
+  std::array<std::array<double, kWedgeSteps + 1>, kBlocks> wedge_g{};
+  std::array<double, kBlocks> wedge_steps_per_x{};  ///< kWedgeSteps / (b - a)
   ZigguratTables() {
     double f = std::exp(-0.5 * kR * kR);
     x[0] = kV / f;  ///< the bottom block (with the tail) as a box of the same area
@@ -28,6 +38,15 @@ struct ZigguratTables {
       f = std::exp(-0.5 * x[i] * x[i]);
     }
     for (int i = 0; i < kBlocks; ++i) ratio[i] = x[i + 1] / x[i];
+    for (int i = 1; i < kBlocks; ++i) {
+      const long double a = x[i + 1], b = x[i];
+      const long double fa = std::exp(-0.5L * a * a), d = fa - std::exp(-0.5L * b * b);
+      for (int k = 0; k <= kWedgeSteps; ++k) {
+        const long double s = a + (b - a) * k / kWedgeSteps;
+        wedge_g[i][k] = static_cast<double>((fa - std::exp(-0.5L * s * s)) / d);
+      }
+      wedge_steps_per_x[i] = static_cast<double>(kWedgeSteps / (b - a));
+    }
   }
   static const ZigguratTables& get() {
     static const ZigguratTables t;
@@ -122,6 +141,8 @@ class Rng {
     return 2.0 * (static_cast<double>(bits >> 11) * 0x1.0p-53) - 1.0;
   }
   static int zig_block(uint64_t bits) { return static_cast<int>(bits & 0x7f); }
+  /// [0, 1) from a draw's 53 high bits (uniform(), and the wedge's uniform).
+  static double uniform_of(uint64_t bits) { return static_cast<double>(bits >> 11) * 0x1.0p-53; }
   /// The rest of a ziggurat draw whose `bits` failed the fast test (|u| >= ratio[i]): the tail
   /// or the wedge, drawing from src; false when the wedge rejects (draw again).
   template <class Source>
@@ -133,17 +154,36 @@ class Rng {
       return true;
     }
     const double x = u * t.x[i];
-    const double f0 = std::exp(-0.5 * (t.x[i] * t.x[i] - x * x));
-    const double f1 = std::exp(-0.5 * (t.x[i + 1] * t.x[i + 1] - x * x));
-    if (f1 + uniform_of(src.next()) * (f0 - f1) < 1.0) {
+    if (wedge_accepts(t, i, x, uniform_of(src.next()))) {
       out = x;
       return true;
     }
     return false;
   }
+  /// The wedge test of block i (1 .. kBlocks - 1) for the draw x and its uniform U in [0, 1):
+  /// decided by the tabulated bounds of ZigguratTables::wedge_g when U is clear of them by
+  /// kWedgeMargin, else by wedge_accepts_exact. Always the result of wedge_accepts_exact: the
+  /// exact test's rounding (a few ulp of f1 <= 2.1) moves its threshold on U by less than
+  /// 1e-12 (its slope in U, f1 - f0, is at least 0.016 in every block), far inside the margin.
+  /// Test: Rng.WedgeBoundsDecideAsTheExactTest.
+  static bool wedge_accepts(const ZigguratTables& t, int i, double x, double U) {
+    constexpr double kWedgeMargin = 1e-9;
+    const double s = std::fabs(x);
+    const int k = std::clamp(static_cast<int>((s - t.x[i + 1]) * t.wedge_steps_per_x[i]), 0,
+                             ZigguratTables::kWedgeSteps - 1);
+    if (U > t.wedge_g[i][k + 1] + kWedgeMargin) return true;
+    if (U < t.wedge_g[i][k] - kWedgeMargin) return false;
+    return wedge_accepts_exact(t, i, x, U);
+  }
+  /// The wedge test as first written (Doornik): a point uniform in height between the
+  /// density at the block's two edges, relative to the density at x, lies under it.
+  static bool wedge_accepts_exact(const ZigguratTables& t, int i, double x, double U) {
+    const double f0 = std::exp(-0.5 * (t.x[i] * t.x[i] - x * x));
+    const double f1 = std::exp(-0.5 * (t.x[i + 1] * t.x[i + 1] - x * x));
+    return f1 + U * (f0 - f1) < 1.0;
+  }
 
  private:
-  static double uniform_of(uint64_t bits) { return static_cast<double>(bits >> 11) * 0x1.0p-53; }
   template <class Source>
   static double zig_tail(Source& src, bool negative) {
     double x, y;
