@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <stdexcept>
 #include <string>
 
@@ -17,6 +18,14 @@ void LegGeometry::finish() {
   knee_a = thigh.x() * shank.x() + thigh.z() * shank.z();
   knee_b = thigh.x() * shank.z() - thigh.z() * shank.x();
   knee_c = std::hypot(knee_a, knee_b);
+  for (int k = 0; k < 3; ++k) {
+    lower_c[k] = std::cos(q_lower[k]);
+    lower_s[k] = std::sin(q_lower[k]);
+    upper_c[k] = std::cos(q_upper[k]);
+    upper_s[k] = std::sin(q_upper[k]);
+    arc_ok[k] = -std::numbers::pi < q_lower[k] && q_upper[k] < std::numbers::pi &&
+                q_upper[k] - q_lower[k] < std::numbers::pi;
+  }
 }
 
 namespace {
@@ -109,7 +118,33 @@ LegLimits LegLimits::from_robot(const RobotModel& robot, const Eigen::Vector3d& 
   return out;
 }
 
-LegSolution solve_leg(const LegGeometry& g, const Eigen::Vector3d& foot) {
+namespace {
+
+// Joint k at the direction (c, s) (any length) is within its limits: by solve_leg's atan2 and
+// comparison, or (kAngles false) first by the cross products of (c, s) with the limits'
+// directions. Both positive means the angle is inside the range (an arc under pi wide, not
+// wrapping past +-pi); more than 1e-9 of the length inside, it is inside by more than 1e-9
+// rad, which atan2's error (an ulp) and the directions' rounding cannot undo.
+template <bool kAngles>
+bool joint_within(const LegGeometry& g, int k, double c, double s, double& q) {
+  if constexpr (!kAngles) {
+    if (g.arc_ok[k]) {
+      constexpr double kMargin = 1e-9;  // rad
+      const double above_lower = g.lower_c[k] * s - g.lower_s[k] * c;
+      const double below_upper = g.upper_s[k] * c - g.upper_c[k] * s;
+      const double margin2 = kMargin * kMargin * (c * c + s * s);
+      if (above_lower > 0 && below_upper > 0 && above_lower * above_lower > margin2 &&
+          below_upper * below_upper > margin2) {
+        return true;
+      }
+    }
+  }
+  q = std::atan2(s, c);
+  return q >= g.q_lower[k] && q <= g.q_upper[k];
+}
+
+template <bool kAngles>
+LegSolution solve(const LegGeometry& g, const Eigen::Vector3d& foot) {
   LegSolution s;
   const Eigen::Vector3d d = foot - g.hip;
   const double rho2 = d.y() * d.y() + d.z() * d.z();
@@ -121,30 +156,42 @@ LegSolution solve_leg(const LegGeometry& g, const Eigen::Vector3d& foot) {
   const double c1 = cp * cb - sp * sb, s1 = sp * cb + cp * sb;  // q1 = phi + acos(L / rho)
   s.cos_haa = c1;
   s.sin_haa = s1;
-  s.q[0] = std::atan2(s1, c1);
+  double q[3] = {0, 0, 0};
+  const bool haa_ok = joint_within<kAngles>(g, 0, c1, s1, q[0]);
   // Foot in the HAA frame, then relative to HFE in the leg plane (x, z).
   const double zh = -s1 * d.y() + c1 * d.z();
   const double hx = d.x() - g.hfe.x(), hz = zh - g.hfe.z();
   const double h2 = hx * hx + hz * hz;
   const double kappa = (h2 - g.thigh2 - g.shank2) / (2.0 * g.knee_c);
-  if (!(std::abs(kappa) <= 1.0)) return s;
+  if (!(std::abs(kappa) <= 1.0)) {
+    if constexpr (kAngles) s.q[0] = q[0];
+    return s;
+  }
   const double sd = g.knee_sign * std::sqrt(std::max(0.0, 1.0 - kappa * kappa));
   const double cpsi = g.knee_a / g.knee_c, spsi = g.knee_b / g.knee_c;
   const double c3 = cpsi * kappa - spsi * sd, s3 = spsi * kappa + cpsi * sd;  // q3 = psi + delta
-  s.q[2] = std::atan2(s3, c3);
+  const bool kfe_ok = joint_within<kAngles>(g, 2, c3, s3, q[2]);
   // v = t + Ry(q3) s; Ry(a) (x, z) = (c x + s z, -s x + c z); q2 rotates v onto h.
   const double vx = g.thigh.x() + c3 * g.shank.x() + s3 * g.shank.z();
   const double vz = g.thigh.z() - s3 * g.shank.x() + c3 * g.shank.z();
   const double c2n = vx * hx + vz * hz, s2n = vz * hx - vx * hz;
-  s.q[1] = std::atan2(s2n, c2n);
+  const bool hfe_ok = joint_within<kAngles>(g, 1, c2n, s2n, q[1]);
   const double c2 = c2n / h2, s2 = s2n / h2;
   s.knee_xz = {g.hfe.x() + c2 * g.thigh.x() + s2 * g.thigh.z(),
                g.hfe.z() - s2 * g.thigh.x() + c2 * g.thigh.z()};
-  s.reachable = true;
-  for (int k = 0; k < 3; ++k) {
-    s.reachable = s.reachable && s.q[k] >= g.q_lower[k] && s.q[k] <= g.q_upper[k];
-  }
+  if constexpr (kAngles) s.q = {q[0], q[1], q[2]};
+  s.reachable = haa_ok && hfe_ok && kfe_ok;
   return s;
+}
+
+}  // namespace
+
+LegSolution solve_leg(const LegGeometry& g, const Eigen::Vector3d& foot) {
+  return solve<true>(g, foot);
+}
+
+LegSolution solve_leg_reach(const LegGeometry& g, const Eigen::Vector3d& foot) {
+  return solve<false>(g, foot);
 }
 
 Eigen::Vector3d leg_torques(const LegGeometry& g, const LegSolution& sol,

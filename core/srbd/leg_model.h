@@ -33,6 +33,10 @@ struct LegGeometry {
   /// Derived by finish(): lateral offset and the law-of-cosines constants of the knee.
   double lateral = 0;
   double knee_a = 0, knee_b = 0, knee_c = 0, thigh2 = 0, shank2 = 0;
+  /// Derived by finish(): each joint's limits as directions (cos, sin), for the limit test
+  /// without atan2 (solve_leg_reach); arc_ok: the range is within (-pi, pi) and under pi wide.
+  std::array<double, 3> lower_c{}, lower_s{}, upper_c{}, upper_s{};
+  std::array<bool, 3> arc_ok{};
   void finish();
 };
 
@@ -57,6 +61,13 @@ struct LegSolution {
 
 /// The stance branch: the foot below the HAA axis (in the HAA frame), the nominal knee branch.
 LegSolution solve_leg(const LegGeometry& leg, const Eigen::Vector3d& foot_centre_body);
+/// solve_leg for the force model (SrbdModel::exert): the same `reachable`, `cos_haa`,
+/// `sin_haa` and `knee_xz`, but `q` is not filled (zero). A joint whose direction is more
+/// than 1e-9 rad inside its range passes without atan2 (a cross product with each limit's
+/// direction); any other joint gets solve_leg's atan2 and comparison, so `reachable` is
+/// always solve_leg's (test LegModel.ReachTestIsSolveLegs). Why: the three atan2 were a
+/// third of the verifier's time.
+LegSolution solve_leg_reach(const LegGeometry& leg, const Eigen::Vector3d& foot_centre_body);
 /// Joint torques J^T f (HAA HFE KFE) for a force f_body (body axes) at the contact point
 /// contact_body (rel. the COM), at the configuration `sol`.
 Eigen::Vector3d leg_torques(const LegGeometry& leg, const LegSolution& sol,

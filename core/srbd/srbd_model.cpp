@@ -87,7 +87,7 @@ Eigen::Vector3d SrbdModel::exert(const SrbdState& s, int i, const Eigen::Vector3
   const LegGeometry& leg = p_.legs.legs[i];
   const Eigen::Matrix3d Rt = s.R_world_body.transpose();
   const Eigen::Vector3d contact = Rt * (s.feet[i].position_world - s.p_world);
-  const LegSolution sol = solve_leg(leg, contact + leg.foot_radius * Rt.col(2));
+  const LegSolution sol = solve_leg_reach(leg, contact + leg.foot_radius * Rt.col(2));
   if (!sol.reachable) return Eigen::Vector3d::Zero();
   const Eigen::Vector3d f = project_force(wanted);
   return f * torque_scale(leg, leg_torques(leg, sol, contact, Rt * f));

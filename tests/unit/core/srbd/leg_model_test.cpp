@@ -101,6 +101,51 @@ TEST(LegModel, OutOfReachAndLimits) {
   EXPECT_EQ(torque_scale(g, Eigen::Vector3d::Zero()), 1.0);
 }
 
+// solve_leg_reach (the force model's, its limit test mostly without atan2) decides every foot
+// as solve_leg does: random feet around the stance, in reach and out of it, and feet at each
+// joint's limits and within 1e-12 .. 1e-6 rad of them, on both sides.
+TEST(LegModel, ReachTestIsSolveLegs) {
+  const RobotModel robot = anymal();
+  const Eigen::Vector3d com = robot.srbd_parameters().com_body;
+  const LegLimits legs = LegLimits::from_robot(robot, com);
+  std::mt19937_64 rng(5);
+  int reachable = 0, unreachable = 0, at_limits = 0;
+  const auto same = [&](const LegGeometry& g, const Eigen::Vector3d& foot) {
+    const LegSolution a = solve_leg(g, foot), b = solve_leg_reach(g, foot);
+    ASSERT_EQ(a.reachable, b.reachable) << "foot " << foot.transpose();
+    EXPECT_EQ(a.cos_haa, b.cos_haa);
+    EXPECT_EQ(a.sin_haa, b.sin_haa);
+    EXPECT_EQ(a.knee_xz, b.knee_xz);
+    EXPECT_EQ(b.q, Eigen::Vector3d::Zero());
+    (a.reachable ? reachable : unreachable) += 1;
+  };
+  for (int i = 0; i < 4; ++i) {
+    const LegGeometry& g = legs.legs[i];
+    ASSERT_TRUE(g.arc_ok[0] && g.arc_ok[1] && g.arc_ok[2]);  // else the test proves nothing
+    const Eigen::Vector3d nominal = robot.foot_positions_body(robot.nominal_q())[i] - com;
+    std::uniform_real_distribution<double> box(-0.25, 0.25);
+    for (int t = 0; t < 20000; ++t) {
+      same(g, nominal + Eigen::Vector3d(box(rng), box(rng), box(rng)));
+    }
+    const Eigen::Vector3d q_nominal(robot.nominal_q()[robot.legs()[i].joints[0]],
+                                    robot.nominal_q()[robot.legs()[i].joints[1]],
+                                    robot.nominal_q()[robot.legs()[i].joints[2]]);
+    for (int k = 0; k < 3; ++k) {
+      for (const double limit : {g.q_lower[k], g.q_upper[k]}) {
+        for (const double off : {0.0, 1e-12, -1e-12, 1e-10, -1e-10, 1e-8, -1e-8, 1e-6, -1e-6}) {
+          Eigen::Vector3d q = q_nominal;
+          q[k] = limit + off;
+          same(g, leg_forward(g, q));
+          ++at_limits;
+        }
+      }
+    }
+  }
+  EXPECT_GT(reachable, 10000);  // both outcomes were tried
+  EXPECT_GT(unreachable, 10000);
+  EXPECT_EQ(at_limits, 4 * 3 * 2 * 9);
+}
+
 TEST(LegModel, SrbdExertsOnlyWhatTheLegCan) {
   SrbdSetup setup;
   setup.robot_file = testing::source_path("config/robots/anymal.ini").string();
