@@ -88,9 +88,11 @@ class Rng {
   /// [0, 1) with 53 random bits.
   double uniform() { return uniform_of(next()); }
   double uniform(double lo, double hi) { return lo + (hi - lo) * uniform(); }
-  /// [0, n)
+  /// [0, n): floor(u n), and 0 in the rare case that u n rounds up to n (what % n gave, without
+  /// a 64-bit division per parent drawn).
   uint64_t below(uint64_t n) {
-    return static_cast<uint64_t>(uniform() * static_cast<double>(n)) % n;
+    const auto r = static_cast<uint64_t>(uniform() * static_cast<double>(n));
+    return r < n ? r : 0;
   }
   /// Standard normal (Box-Muller). Both values of a pair are used: the mutation draws one
   /// normal per parameter, and log/cos/sin were as costly as the batched episodes.

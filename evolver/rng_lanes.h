@@ -43,7 +43,7 @@ class RngLanes8 {
   static constexpr int kLanes = 8;
   /// spare: draws made ahead beyond one per normal wanted (the wedges and the tail, 2.8% of the
   /// draws, take one to a few more); more than that come from the continued stream.
-  explicit RngLanes8(int spare = 32) : spare_(spare) {}
+  explicit RngLanes8(int spare = 16) : spare_(spare) {}
 
   void set(int lane, const Rng& r) {
     const auto s = r.state();

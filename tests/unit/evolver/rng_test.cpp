@@ -120,11 +120,11 @@ TEST(Rng, WedgeBoundsDecideAsTheExactTest) {
 #ifdef EVOLOCO_RNG_LANES
 // Eight streams side by side (the mutation's, evolver/rng_lanes.h) give each stream's
 // normal_zig numbers, also when the draws made ahead run out (spare 0 and 1: every wedge or
-// tail then continues the stream itself; 2,000 draws of spare 32 also run out) and when lanes
-// are set again for the next genomes.
+// tail then continues the stream itself; 2,000 draws of the default 16 or of 32 also run out)
+// and when lanes are set again for the next genomes.
 TEST(Rng, EightStreamsGiveEachStreamsZigguratNormals) {
   const ZigguratTables& t = ZigguratTables::get();
-  for (int spare : {0, 1, 32}) {
+  for (int spare : {0, 1, 16, 32}) {
     RngLanes8 lanes(spare);
     for (int round = 0; round < 40; ++round) {
       // Short and long draws, and ones that end at and around the lanes' 56-draw windows.
