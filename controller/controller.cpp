@@ -161,6 +161,9 @@ void Controller::set_archive(const archive_t& archive) {
   const bool jump = archive.gait == "jump" && jump_kd >= 0;
   tracker_.set_kd_orientation(jump ? jump_kd : params_.tracking.kd_orientation_per_s,
                               jump ? -1.0 : params_.tracking.kd_tilt_per_s);
+  const double jump_ki = params_.tracking.jump_ki_height_per_s3;
+  tracker_.set_ki_height(
+      archive.gait == "jump" && jump_ki >= 0 ? jump_ki : params_.tracking.ki_height_per_s3);
 }
 
 int Controller::cell_for_heading(double heading_rad) const {

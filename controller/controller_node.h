@@ -100,7 +100,7 @@ class ControllerNode {
   int64_t first_state_ns_ = -1;  // CLOCK_MONOTONIC of the first state
   int64_t states_nonfinite_ = 0;
   int64_t states_out_of_order_ = 0;
-  int states_behind_ = 0;  // older states in a row
+  int states_behind_ = 0;         // older states in a row
   int64_t last_ticked_seq_ = -1;  // state-triggered: seq of the last state answered
   TickTimes times_;
 };

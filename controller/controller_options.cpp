@@ -64,6 +64,13 @@ void add_controller_options(po::options_description& o) {
       "track.kd_tilt_per_s", po::value<double>()->default_value(40.0),
       "track scheme: damping of the roll and pitch rate errors alone (world x, y), archives "
       "other than jump; -1: track.kd_orientation_per_s")(
+      "track.ki_height_per_s3", po::value<double>()->default_value(10.0),
+      "track scheme: vertical corrective force += mass ki (integral of the vertical COM error "
+      "dt, while a foot is loaded), for unmodelled weight; 0: off")(
+      "track.jump_ki_height_per_s3", po::value<double>()->default_value(0.0),
+      "track scheme: track.ki_height_per_s3 for jump archives (-1: the same)")(
+      "track.max_integral_accel_m_s2", po::value<double>()->default_value(2.0),
+      "m/s^2, track scheme: bound of the height integral's force over the mass")(
       "track.friction_mu", po::value<double>()->default_value(0.6),
       "track scheme: friction pyramid of the corrected foot forces")(
       "track.normal_force_min_n", po::value<double>()->default_value(0.0),
@@ -279,6 +286,9 @@ ControllerParams controller_params(const Config& c, const RobotModel& robot,
   tr.jump_kd_orientation_per_s =
       c.get_in_range<double>("track.jump_kd_orientation_per_s", -1.0, 1e4);
   tr.kd_tilt_per_s = c.get_in_range<double>("track.kd_tilt_per_s", -1.0, 1e4);
+  tr.ki_height_per_s3 = c.get_in_range<double>("track.ki_height_per_s3", 0.0, 1e5);
+  tr.jump_ki_height_per_s3 = c.get_in_range<double>("track.jump_ki_height_per_s3", -1.0, 1e5);
+  tr.max_integral_accel_m_s2 = c.get_in_range<double>("track.max_integral_accel_m_s2", 0.0, 100.0);
   tr.distribution.friction_mu = c.get_in_range<double>("track.friction_mu", 0.0, 10.0);
   tr.distribution.normal_force_min_n = c.get_in_range<double>("track.normal_force_min_n", 0.0, 1e4);
   tr.distribution.normal_force_max_n =

@@ -32,6 +32,7 @@ void PlanTracker::reset(double t_s) {
   error_ = {};
   const double bound = params_.max_extra_mass_fraction * mass_kg_;
   extra_mass_kg_ = std::clamp(params_.extra_mass_kg, -bound, bound);
+  height_integral_m_s_ = 0;
   last_t_s_ = t_s;
 }
 
@@ -70,10 +71,16 @@ void PlanTracker::update(double t_s, const ReferenceSample& plan, const Measured
         bound);
   }
   const double mass_scale = (mass_kg_ + extra_mass_kg_) / mass_kg_;
+  if (p.ki_height_per_s3 > 0 && plan_normal_n > 0) {
+    const double bound = p.max_integral_accel_m_s2 / p.ki_height_per_s3;  // m s
+    height_integral_m_s_ =
+        std::clamp(height_integral_m_s_ + dt_s * error_.com_pos.z(), -bound, bound);
+  }
 
   // Corrective wrench about the measured COM, distributed over the loaded feet.
   asked_force_ =
       mass_kg_ * (p.kp_position_per_s2 * error_.com_pos + p.kd_position_per_s * error_.com_vel);
+  asked_force_.z() += mass_kg_ * p.ki_height_per_s3 * height_integral_m_s_;
   if (extra_mass_kg_ != 0) asked_force_ *= mass_scale;
   const double kd_tilt = p.kd_tilt_per_s >= 0 ? p.kd_tilt_per_s : p.kd_orientation_per_s;
   const Eigen::Vector3d damping(kd_tilt * error_.angvel.x(), kd_tilt * error_.angvel.y(),

@@ -37,6 +37,16 @@ struct PlanTrackingParams {
   /// yaw damping fights the heading hold of continuous walks (docs/results.md, "Tilt
   /// damping").
   double kd_tilt_per_s = -1;
+  /// Integral of the vertical COM position error, for the weight the model does not know (a
+  /// payload): the vertical force gains mass ki_height_per_s3 (integral of e_z dt), integrated
+  /// while a foot is loaded, bounded to max_integral_accel_m_s2 (its force over the mass);
+  /// reset at each walk. 0: off. Vertical only: measured, integrals of the horizontal errors
+  /// trade the payload's falls for others (docs/results.md, "Height integral").
+  double ki_height_per_s3 = 0;
+  double max_integral_accel_m_s2 = 2.0;
+  /// The height integral's gain for jump archives, which the controller sets instead (< 0:
+  /// the same as ki_height_per_s3). Measured: with 10 the shipped jump tracks fewer cells.
+  double jump_ki_height_per_s3 = -1;
   WrenchDistributionOptions distribution;
   /// Swing footholds move by gain_v (v_meas - v_plan) + gain_p (p_meas - p_plan) (COM, x y),
   /// bounded by max_foothold_shift_m; blended in over the swing (nothing moves at lift-off).
@@ -110,6 +120,8 @@ class PlanTracker {
   const PlanTrackingParams& params() const { return params_; }
   /// kg, the current estimate of the mass beyond the model's.
   double extra_mass_kg() const { return extra_mass_kg_; }
+  /// m s, the integral of the vertical COM error (zero with ki_height_per_s3 = 0).
+  double height_integral_m_s() const { return height_integral_m_s_; }
   void set_swing_frame(PlanTrackingParams::SwingFrame frame) {
     params_.swing_from_measured = frame;
   }
@@ -118,6 +130,8 @@ class PlanTracker {
     params_.kd_orientation_per_s = kd_per_s;
     params_.kd_tilt_per_s = kd_tilt_per_s;
   }
+  /// The height integral's gain for the archive's gait.
+  void set_ki_height(double ki_per_s3) { params_.ki_height_per_s3 = ki_per_s3; }
 
  private:
   PlanTrackingParams params_;
@@ -127,6 +141,7 @@ class PlanTracker {
   int num_feet_;
   PlanError error_;
   double extra_mass_kg_ = 0, last_t_s_ = 0;
+  double height_integral_m_s_ = 0;  // of e_z
   Eigen::Vector3d asked_force_ = Eigen::Vector3d::Zero(), asked_moment_ = Eigen::Vector3d::Zero();
   WrenchDistributionResult wrench_;
   std::array<Eigen::Vector3d, kMaxWbikLegs> force_, target_, offset_, touchdown_offset_,

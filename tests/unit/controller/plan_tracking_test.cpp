@@ -129,6 +129,48 @@ TEST(PlanTracker, TiltDampingLeavesTheYawDamping) {
   EXPECT_NEAR(tracker.asked_moment_world().z(), 0.6 * 20 * -0.5, 1e-9);
 }
 
+// track.ki_height_per_s3: a robot held 0.1 m below its plan, and 0.1 m beside it, gets the
+// height integral's force on top of the PD's in z only, growing with the time it stays there,
+// up to the bound; not in flight; reset at a walk start.
+TEST(PlanTracker, HeightIntegralGrowsToItsBoundAndResetsAtWalkStart) {
+  PlanTrackingParams p = tracking_params(0.0);
+  p.ki_height_per_s3 = 10;
+  p.max_integral_accel_m_s2 = 2.0;
+  PlanTracker tracker = make_tracker(p);
+  tracker.reset(0);
+  const ReferenceSample plan = standing_plan();
+  MeasuredBase low = measured_at(plan, 0.4, 0);
+  low.pos_world.y() = 0.1;
+  const double pd_n = kModelMassKg * 100 * 0.1;
+  for (int k = 1; k <= 1000; ++k) tracker.update(k * 1e-3, plan, low, kAllContact, kNoSwing);
+  // 1 s at 0.1 m: integral 0.1 m s, its force m ki 0.1 = 30 N (1 m/s^2, under the bound).
+  EXPECT_NEAR(tracker.height_integral_m_s(), 0.1, 1e-9);
+  EXPECT_NEAR(tracker.asked_force_world().z(), pd_n + kModelMassKg * 10 * 0.1, 1e-6);
+  EXPECT_NEAR(tracker.asked_force_world().y(), -pd_n, 1e-6);  // the PD alone sideways
+  for (int k = 1001; k <= 5000; ++k) tracker.update(k * 1e-3, plan, low, kAllContact, kNoSwing);
+  EXPECT_NEAR(tracker.asked_force_world().z(), pd_n + kModelMassKg * 2.0, 1e-6);  // the bound
+  // In flight (no loaded foot) it holds.
+  ReferenceSample flight = plan;
+  for (int i = 0; i < 4; ++i) flight.stance[i] = false;
+  const double held = tracker.height_integral_m_s();
+  for (int k = 5001; k <= 5100; ++k) tracker.update(k * 1e-3, flight, low, kAllContact, kNoSwing);
+  EXPECT_EQ(tracker.height_integral_m_s(), held);
+  tracker.reset(6.0);
+  EXPECT_EQ(tracker.height_integral_m_s(), 0.0);
+  // Off (ki 0): the PD alone.
+  PlanTracker off = make_tracker(tracking_params(0.0));
+  off.reset(0);
+  for (int k = 1; k <= 1000; ++k) off.update(k * 1e-3, plan, low, kAllContact, kNoSwing);
+  EXPECT_NEAR(off.asked_force_world().z(), pd_n, 1e-6);
+  // The controller's choice per gait (jump: track.jump_ki_height_per_s3, 0) turns it off too.
+  PlanTracker jump = make_tracker(p);
+  jump.set_ki_height(0);
+  jump.reset(0);
+  for (int k = 1; k <= 1000; ++k) jump.update(k * 1e-3, plan, low, kAllContact, kNoSwing);
+  EXPECT_EQ(jump.height_integral_m_s(), 0.0);
+  EXPECT_NEAR(jump.asked_force_world().z(), pd_n, 1e-6);
+}
+
 // A robot that never rises (stuck 0.2 m below its plan) winds the estimate up to its bound and
 // no further; a walk start puts it back to the declared value.
 TEST(PlanTracker, ExtraMassEstimateIsBoundedAndResetAtWalkStart) {
