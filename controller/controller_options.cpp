@@ -64,7 +64,7 @@ void add_controller_options(po::options_description& o) {
       "track.kd_tilt_per_s", po::value<double>()->default_value(40.0),
       "track scheme: damping of the roll and pitch rate errors alone (world x, y), archives "
       "other than jump; -1: track.kd_orientation_per_s")(
-      "track.ki_height_per_s3", po::value<double>()->default_value(10.0),
+      "track.ki_height_per_s3", po::value<double>()->default_value(0.0),
       "track scheme: vertical corrective force += mass ki (integral of the vertical COM error "
       "dt, while a foot is loaded), for unmodelled weight; 0: off")(
       "track.jump_ki_height_per_s3", po::value<double>()->default_value(0.0),

@@ -32,7 +32,7 @@
 
 #include "evolver/rng.h"
 
-#if defined(__AVX512F__)
+#if defined(__AVX512F__) && defined(__AVX512DQ__)  // DQ: the unsigned 64-bit to double
 #include <immintrin.h>
 #define EVOLOCO_RNG_LANES 1
 
