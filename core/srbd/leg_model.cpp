@@ -23,8 +23,8 @@ void LegGeometry::finish() {
     lower_s[k] = std::sin(q_lower[k]);
     upper_c[k] = std::cos(q_upper[k]);
     upper_s[k] = std::sin(q_upper[k]);
-    arc_ok[k] = -std::numbers::pi < q_lower[k] && q_upper[k] < std::numbers::pi &&
-                q_upper[k] - q_lower[k] < std::numbers::pi;
+    arc_ok[k] = -std::numbers::pi < q_lower[k] && q_lower[k] < q_upper[k] &&
+                q_upper[k] < std::numbers::pi && q_upper[k] - q_lower[k] < std::numbers::pi;
   }
 }
 

@@ -34,7 +34,7 @@ struct LegGeometry {
   double lateral = 0;
   double knee_a = 0, knee_b = 0, knee_c = 0, thigh2 = 0, shank2 = 0;
   /// Derived by finish(): each joint's limits as directions (cos, sin), for the limit test
-  /// without atan2 (solve_leg_reach); arc_ok: the range is within (-pi, pi) and under pi wide.
+  /// without atan2 (solve_leg_reach); arc_ok: lower < upper, within (-pi, pi), under pi wide.
   std::array<double, 3> lower_c{}, lower_s{}, upper_c{}, upper_s{};
   std::array<bool, 3> arc_ok{};
   void finish();
