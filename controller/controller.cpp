@@ -141,12 +141,9 @@ void Controller::set_archive(const archive_t& archive) {
     cycles_ = std::make_unique<CycleLibrary>(world_->runner(), archive, setup.rules.steps, o);
   }
   status_.archive_id = archive.archive_id;
-  if (params_.tracking.swing_frame_by_gait) {
-    // Measured (docs/results.md, "Closed loop that tracks the plan"): the jump lands only with
-    // its swing targets moved by the whole trunk error; the trot falls with any of it.
-    tracker_.set_swing_frame(archive.gait == "jump" ? PlanTrackingParams::SwingFrame::full
-                                                    : PlanTrackingParams::SwingFrame::none);
-  }
+  // Measured per gait (docs/results.md, "Closed loop that tracks the plan", "Flight
+  // compensation", "Height integral"): the jump's swing frame, damping and height integral.
+  tracker_.set_params(params_.tracking.for_gait(archive.gait));
   // A flight: a step of the cycle where every foot swings (the jump); only then is there a
   // flight to compensate, and the plan is copied and leaned per tick.
   flight_gait_ = false;
@@ -156,14 +153,6 @@ void Controller::set_archive(const archive_t& archive) {
       all_swing = all_swing && setup.gait.in_swing(setup.gait.initial_phase[i] + k);
     flight_gait_ = all_swing;
   }
-  // A jump archive's orientation damping is jump_kd_orientation_per_s on every axis.
-  const double jump_kd = params_.tracking.jump_kd_orientation_per_s;
-  const bool jump = archive.gait == "jump" && jump_kd >= 0;
-  tracker_.set_kd_orientation(jump ? jump_kd : params_.tracking.kd_orientation_per_s,
-                              jump ? -1.0 : params_.tracking.kd_tilt_per_s);
-  const double jump_ki = params_.tracking.jump_ki_height_per_s3;
-  tracker_.set_ki_height(
-      archive.gait == "jump" && jump_ki >= 0 ? jump_ki : params_.tracking.ki_height_per_s3);
 }
 
 int Controller::cell_for_heading(double heading_rad) const {

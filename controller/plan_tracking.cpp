@@ -12,6 +12,18 @@ double smooth_step(double x) {
 }
 }  // namespace
 
+PlanTrackingParams PlanTrackingParams::for_gait(const std::string& gait) const {
+  PlanTrackingParams p = *this;
+  const bool jump = gait == "jump";
+  if (swing_frame_by_gait) p.swing_from_measured = jump ? SwingFrame::full : SwingFrame::none;
+  if (jump && jump_kd_orientation_per_s >= 0) {
+    p.kd_orientation_per_s = jump_kd_orientation_per_s;
+    p.kd_tilt_per_s = -1;
+  }
+  if (jump && jump_ki_height_per_s3 >= 0) p.ki_height_per_s3 = jump_ki_height_per_s3;
+  return p;
+}
+
 PlanTracker::PlanTracker(const PlanTrackingParams& params, double mass_kg,
                          const Eigen::Matrix3d& inertia_com_body, const Eigen::Vector3d& com_body,
                          int num_feet)

@@ -13,6 +13,7 @@
 #include <Eigen/Dense>
 
 #include <array>
+#include <string>
 
 #include "controller/srbd_reference.h"
 #include "controller/wbik.h"
@@ -83,6 +84,11 @@ struct PlanTrackingParams {
   double mass_estimate_rate_per_m = 0;  ///< 1/m; 0: off (also the controller's default)
   double mass_estimate_lambda_per_s = 5;
   double max_extra_mass_fraction = 0.5;
+
+  /// These parameters as an archive of `gait` is tracked with: for "jump" the jump_* values
+  /// that are set (>= 0) replace their general ones (jump_kd_orientation_per_s then damps every
+  /// axis), and with swing_frame_by_gait the swing frame is full for jump, none otherwise.
+  PlanTrackingParams for_gait(const std::string& gait) const;
 };
 
 /// Plan minus measured, world axes (COM; orientation as a rotation vector).
@@ -124,16 +130,8 @@ class PlanTracker {
   double extra_mass_kg() const { return extra_mass_kg_; }
   /// m s, the integral of the vertical COM error (zero with ki_height_per_s3 = 0).
   double height_integral_m_s() const { return height_integral_m_s_; }
-  void set_swing_frame(PlanTrackingParams::SwingFrame frame) {
-    params_.swing_from_measured = frame;
-  }
-  /// The orientation damping (and that of tilt alone, < 0: the same) for the archive's gait.
-  void set_kd_orientation(double kd_per_s, double kd_tilt_per_s) {
-    params_.kd_orientation_per_s = kd_per_s;
-    params_.kd_tilt_per_s = kd_tilt_per_s;
-  }
-  /// The height integral's gain for the archive's gait.
-  void set_ki_height(double ki_per_s3) { params_.ki_height_per_s3 = ki_per_s3; }
+  /// The parameters for the archive's gait (PlanTrackingParams::for_gait).
+  void set_params(const PlanTrackingParams& params) { params_ = params; }
 
  private:
   PlanTrackingParams params_;

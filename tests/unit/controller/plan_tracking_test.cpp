@@ -108,7 +108,9 @@ TEST(PlanTracker, SetOrientationDampingScalesTheMoment) {
   rolling.angvel_body = {0.5, 0, 0};  // rad/s about x; the plan does not turn
   tracker.update(1e-3, plan, rolling, kAllContact, kNoSwing);
   EXPECT_NEAR(tracker.asked_moment_world().x(), 0.3 * 20 * -0.5, 1e-9);
-  tracker.set_kd_orientation(60, -1);
+  PlanTrackingParams jump = tracking_params(0.0);
+  jump.jump_kd_orientation_per_s = 60;
+  tracker.set_params(jump.for_gait("jump"));
   tracker.update(2e-3, plan, rolling, kAllContact, kNoSwing);
   EXPECT_NEAR(tracker.asked_moment_world().x(), 0.3 * 60 * -0.5, 1e-9);
   EXPECT_EQ(tracker.params().kd_orientation_per_s, 60);
@@ -117,9 +119,11 @@ TEST(PlanTracker, SetOrientationDampingScalesTheMoment) {
 // track.kd_tilt_per_s damps the roll and pitch rate errors alone; the yaw rate error keeps
 // kd_orientation_per_s (more yaw damping fights the heading hold of continuous walks).
 TEST(PlanTracker, TiltDampingLeavesTheYawDamping) {
-  PlanTracker tracker = make_tracker(tracking_params(0.0));
+  PlanTrackingParams p = tracking_params(0.0);
+  p.kd_tilt_per_s = 40;
+  p.jump_kd_orientation_per_s = 60;  // not for a trot
+  PlanTracker tracker = make_tracker(p.for_gait("trot"));
   tracker.reset(0);
-  tracker.set_kd_orientation(20, 40);
   const ReferenceSample plan = standing_plan();
   MeasuredBase turning = measured_at(plan, 0.5, 0);
   turning.angvel_body = {0.5, -0.25, 0.5};  // rad/s; the plan does not turn, the trunk is level
@@ -136,37 +140,41 @@ TEST(PlanTracker, HeightIntegralGrowsToItsBoundAndResetsAtWalkStart) {
   PlanTrackingParams p = tracking_params(0.0);
   p.ki_height_per_s3 = 10;
   p.max_integral_accel_m_s2 = 2.0;
-  PlanTracker tracker = make_tracker(p);
-  tracker.reset(0);
+  p.jump_ki_height_per_s3 = 0;
   const ReferenceSample plan = standing_plan();
   MeasuredBase low = measured_at(plan, 0.4, 0);
   low.pos_world.y() = 0.1;
+  // Ticks first .. last (ms) of `r` against `low`.
+  const auto hold = [&](PlanTracker& t, const ReferenceSample& r, int first, int last) {
+    for (int k = first; k <= last; ++k) t.update(k * 1e-3, r, low, kAllContact, kNoSwing);
+  };
+  PlanTracker tracker = make_tracker(p);
+  tracker.reset(0);
   const double pd_n = kModelMassKg * 100 * 0.1;
-  for (int k = 1; k <= 1000; ++k) tracker.update(k * 1e-3, plan, low, kAllContact, kNoSwing);
+  hold(tracker, plan, 1, 1000);
   // 1 s at 0.1 m: integral 0.1 m s, its force m ki 0.1 = 30 N (1 m/s^2, under the bound).
   EXPECT_NEAR(tracker.height_integral_m_s(), 0.1, 1e-9);
   EXPECT_NEAR(tracker.asked_force_world().z(), pd_n + kModelMassKg * 10 * 0.1, 1e-6);
   EXPECT_NEAR(tracker.asked_force_world().y(), -pd_n, 1e-6);  // the PD alone sideways
-  for (int k = 1001; k <= 5000; ++k) tracker.update(k * 1e-3, plan, low, kAllContact, kNoSwing);
+  hold(tracker, plan, 1001, 5000);
   EXPECT_NEAR(tracker.asked_force_world().z(), pd_n + kModelMassKg * 2.0, 1e-6);  // the bound
   // In flight (no loaded foot) it holds.
   ReferenceSample flight = plan;
   for (int i = 0; i < 4; ++i) flight.stance[i] = false;
   const double held = tracker.height_integral_m_s();
-  for (int k = 5001; k <= 5100; ++k) tracker.update(k * 1e-3, flight, low, kAllContact, kNoSwing);
+  hold(tracker, flight, 5001, 5100);
   EXPECT_EQ(tracker.height_integral_m_s(), held);
   tracker.reset(6.0);
   EXPECT_EQ(tracker.height_integral_m_s(), 0.0);
   // Off (ki 0): the PD alone.
   PlanTracker off = make_tracker(tracking_params(0.0));
   off.reset(0);
-  for (int k = 1; k <= 1000; ++k) off.update(k * 1e-3, plan, low, kAllContact, kNoSwing);
+  hold(off, plan, 1, 1000);
   EXPECT_NEAR(off.asked_force_world().z(), pd_n, 1e-6);
-  // The controller's choice per gait (jump: track.jump_ki_height_per_s3, 0) turns it off too.
-  PlanTracker jump = make_tracker(p);
-  jump.set_ki_height(0);
+  // A jump archive takes track.jump_ki_height_per_s3 (0 here): off too.
+  PlanTracker jump = make_tracker(p.for_gait("jump"));
   jump.reset(0);
-  for (int k = 1; k <= 1000; ++k) jump.update(k * 1e-3, plan, low, kAllContact, kNoSwing);
+  hold(jump, plan, 1, 1000);
   EXPECT_EQ(jump.height_integral_m_s(), 0.0);
   EXPECT_NEAR(jump.asked_force_world().z(), pd_n, 1e-6);
 }
