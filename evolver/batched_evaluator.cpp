@@ -592,9 +592,13 @@ struct BatchedEvaluator::Stream {
     std::span<Evaluation> out;
     std::vector<EpisodeResult> members;  // K > 1: every member's result, genome-major
     size_t tasks = 0;                    // (genome, member) pairs
-    size_t handed = 0;                   // tasks given to lanes
-    size_t finished = 0;                 // results written (or dropped by cancel)
-    Clock::time_point first, last;       // first task handed, last result written
+    size_t handed = 0;                   // tasks given to threads (under m)
+    // Results written (or dropped by cancel), counted without m; the thread whose count
+    // reaches `tasks` sets `complete` under m, which is what wait() and cancel() look at (the
+    // job may be freed as soon as it is set).
+    std::atomic<size_t> finished{0};
+    bool complete = false;
+    Clock::time_point first, last;  // first task handed, last result written
   };
   std::mutex m;
   std::condition_variable work_cv, done_cv;
@@ -621,10 +625,13 @@ struct BatchedEvaluator::Stream {
     }
     return {nullptr, 0};
   }
-  // Under m: one result of j written.
-  void finish(Job* j) {
-    if (++j->finished == j->tasks) {
+  // Without m: n results of j written (acq_rel: the last one to count publishes every
+  // thread's results to the waiter through m).
+  void finish(Job* j, size_t n) {
+    if (j->finished.fetch_add(n, std::memory_order_acq_rel) + n == j->tasks) {
+      std::lock_guard lock(m);
       j->last = Clock::now();
+      j->complete = true;
       done_cv.notify_all();
     }
   }
@@ -855,6 +862,7 @@ void BatchedEvaluator::submit(std::span<const float> genomes, std::span<Evaluati
   job->genomes = genomes;
   job->out = out;
   job->tasks = out.size() * static_cast<size_t>(kernel_->robust.episodes);
+  job->complete = job->tasks == 0;
   if (kernel_->robust.episodes > 1) job->members.resize(job->tasks);
   {
     std::lock_guard lock(stream_->m);
@@ -873,7 +881,7 @@ double BatchedEvaluator::wait() {
     if (st.jobs.empty()) throw std::logic_error("batched evaluator: wait() without a batch");
     ++st.waiters;  // threads sleeping with partly idle lanes go on (see Stream::waiters)
     st.work_cv.notify_all();
-    st.done_cv.wait(lock, [&] { return st.jobs.front()->finished == st.jobs.front()->tasks; });
+    st.done_cv.wait(lock, [&] { return st.jobs.front()->complete; });
     --st.waiters;
     job = std::move(st.jobs.front());
     st.jobs.pop_front();
@@ -905,14 +913,16 @@ void BatchedEvaluator::cancel() {
   for (auto& j : st.jobs) {
     const size_t left = j->tasks - j->handed;
     j->handed = j->tasks;
-    j->finished += left;
     st.available.fetch_sub(left, std::memory_order_relaxed);
+    if (left > 0 && j->finished.fetch_add(left, std::memory_order_acq_rel) + left == j->tasks) {
+      j->complete = true;
+    }
   }
   ++st.waiters;  // threads sleeping with partly idle lanes finish their episodes
   st.work_cv.notify_all();
   st.done_cv.wait(lock, [&] {
     for (auto& j : st.jobs) {
-      if (j->finished < j->tasks) return false;
+      if (!j->complete) return false;
     }
     return true;
   });
@@ -975,15 +985,29 @@ void BatchedEvaluator::worker() {
     ++active;
   };
   for (int l = 0; l < kLanes; ++l) make_idle(l);
-  // Results written since the last exchange with the queue (one lock per step with events),
-  // and the lanes they freed (reset by start() or, without a task, by make_idle()).
+  // Results written since the last exchange with the queue, and the lanes they freed (reset by
+  // start() or, without a task, by make_idle()).
   Stream::Job* finished[kLanes];
   int num_finished = 0;
   uint32_t freed = 0;
+  // Tasks taken from the queue ahead of the lanes' need: a lane whose episode ends starts the
+  // next one from here, so m is taken about once per kReserve episodes instead of once per
+  // step with an episode end (the lock and its cache line were 1-2 % of a jump run). A task is
+  // still handed once, oldest batch first, and its result goes to its index: no result changes.
+  constexpr int kReserve = 4;
+  std::pair<Stream::Job*, size_t> reserve[kReserve];
+  int reserve_head = 0, reserve_end = 0;  // reserve[reserve_head .. reserve_end) not started
   // Reports the finished results and gives idle lanes tasks; with no task at all, or with
   // lanes left idle while no caller waits (Stream::waiters), sleeps until a batch is queued or
   // a caller waits. Returns false when the evaluator stops.
   const auto exchange = [&]() -> bool {
+    for (int f = 0; f < num_finished;) {
+      Stream::Job* jb = finished[f];
+      size_t n = 0;
+      for (; f < num_finished && finished[f] == jb; ++f) ++n;
+      st.finish(jb, n);
+    }
+    num_finished = 0;
     std::pair<Stream::Job*, size_t> got[kLanes];
     int num_got = 0;
     int idle[kLanes];
@@ -991,10 +1015,10 @@ void BatchedEvaluator::worker() {
     for (int l = 0; l < kLanes; ++l) {
       if (!job[l]) idle[num_idle++] = l;
     }
-    {
+    while (num_got < num_idle && reserve_head < reserve_end)
+      got[num_got++] = reserve[reserve_head++];
+    if (num_got < num_idle || active + num_got == 0) {
       std::unique_lock lock(st.m);
-      for (int f = 0; f < num_finished; ++f) st.finish(finished[f]);
-      num_finished = 0;
       for (;;) {
         if (st.stop) return false;
         while (num_got < num_idle) {
@@ -1003,7 +1027,16 @@ void BatchedEvaluator::worker() {
           got[num_got++] = t;
         }
         const int busy = active + num_got;
-        if (busy == kLanes || (busy > 0 && st.waiters > 0)) break;
+        if (busy == kLanes) {
+          reserve_head = reserve_end = 0;
+          while (reserve_end < kReserve) {
+            const auto t = st.take();
+            if (!t.first) break;
+            reserve[reserve_end++] = t;
+          }
+          break;
+        }
+        if (busy > 0 && st.waiters > 0) break;
         st.work_cv.wait(lock);
       }
     }

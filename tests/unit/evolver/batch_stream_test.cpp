@@ -39,9 +39,9 @@ void expect_same(const std::vector<Evaluation>& a, const std::vector<Evaluation>
 
 // Three batches of different sizes (mixed episode lengths: random policies of two ranges fall
 // at different times) queued before the first is waited for, against evaluate() of each.
-void check_streamed(BatchEvaluator& reference, BatchStream& stream, const std::string& what) {
+void check_streamed(BatchEvaluator& reference, BatchStream& stream, const std::string& what,
+                    const std::vector<int>& sizes = {37, 256, 5}) {
   const int P = reference.num_params();
-  const std::vector<int> sizes = {37, 256, 5};
   std::vector<std::vector<float>> genomes;
   std::vector<std::vector<Evaluation>> alone, streamed;
   for (size_t b = 0; b < sizes.size(); ++b) {
@@ -64,6 +64,15 @@ TEST(BatchStream, BatchedLanesGoOnIntoTheNextBatchWithTheSameResults) {
     BatchedEvaluator reference(world, 180, 1), streamed(world, 180, threads);
     check_streamed(reference, streamed, "batched, " + std::to_string(threads) + " threads");
   }
+}
+
+// Batches smaller than a thread's reserve of tasks (evolver/batched_evaluator.cpp: a thread
+// takes tasks of the next batches ahead) and empty ones (a rank's share can be empty):
+// every batch completes, with the results of evaluate().
+TEST(BatchStream, SmallAndEmptyBatchesCompleteWithTheSameResults) {
+  const SrbdWorld world(config_setup("trot.ini"));
+  BatchedEvaluator reference(world, 180, 1), streamed(world, 180, 2);
+  check_streamed(reference, streamed, "small batches", {0, 1, 3, 0, 2, 17, 1, 0});
 }
 
 TEST(BatchStream, RobustEnsemblesStreamWithTheSameResults) {
