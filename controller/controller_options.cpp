@@ -52,9 +52,9 @@ void add_controller_options(po::options_description& o) {
       "closed loop: track (the policy's open-loop episode is the plan; a PD wrench on the "
       "measured base, corrected footholds and stance targets hold the robot on it) or resync "
       "(the SRBD is re-synchronised with the measured base and the policy acts from there)")(
-      "track.kp_position_per_s2", po::value<double>()->default_value(100.0),
+      "track.kp_position_per_s2", po::value<double>()->default_value(50.0),
       "track scheme: corrective force = mass (kp e_pos + kd e_vel), COM, plan minus measured")(
-      "track.kd_position_per_s", po::value<double>()->default_value(20.0), "track scheme: as kp")(
+      "track.kd_position_per_s", po::value<double>()->default_value(10.0), "track scheme: as kp")(
       "track.kp_orientation_per_s2", po::value<double>()->default_value(100.0),
       "track scheme: corrective moment = I (kp e_rot + kd e_angvel), world axes")(
       "track.kd_orientation_per_s", po::value<double>()->default_value(20.0),

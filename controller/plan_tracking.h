@@ -41,8 +41,9 @@ struct PlanTrackingParams {
   /// Integral of the vertical COM position error, for the weight the model does not know (a
   /// payload): the vertical force gains mass ki_height_per_s3 (integral of e_z dt), integrated
   /// while a foot is loaded, bounded to max_integral_accel_m_s2 (its force over the mass);
-  /// reset at each walk. 0: off (the controller's default: at 10 the trot carries payloads
-  /// better but the square mission's goto stalls). Vertical only: measured, integrals of the
+  /// reset at each walk. 0: off (the controller's default: with position gains 100 / 20, at
+  /// 10 the trot carried payloads better but the square mission's goto stalled; the softer
+  /// default gains carry them without it). Vertical only: measured, integrals of the
   /// horizontal errors trade the payload's falls for others (docs/results.md, "Height
   /// integral").
   double ki_height_per_s3 = 0;
