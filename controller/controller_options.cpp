@@ -55,6 +55,9 @@ void add_controller_options(po::options_description& o) {
       "track.kp_position_per_s2", po::value<double>()->default_value(50.0),
       "track scheme: corrective force = mass (kp e_pos + kd e_vel), COM, plan minus measured")(
       "track.kd_position_per_s", po::value<double>()->default_value(10.0), "track scheme: as kp")(
+      "track.vertical_gain_scale", po::value<double>()->default_value(0.0, "0"),
+      "track scheme: the vertical part of that force is scaled by this (0: the joint springs "
+      "alone hold the height; 1: the same gains on every axis)")(
       "track.kp_orientation_per_s2", po::value<double>()->default_value(100.0),
       "track scheme: corrective moment = I (kp e_rot + kd e_angvel), world axes")(
       "track.kd_orientation_per_s", po::value<double>()->default_value(20.0),
@@ -281,6 +284,7 @@ ControllerParams controller_params(const Config& c, const RobotModel& robot,
   PlanTrackingParams& tr = p.tracking;
   tr.kp_position_per_s2 = c.get_in_range<double>("track.kp_position_per_s2", 0.0, 1e5);
   tr.kd_position_per_s = c.get_in_range<double>("track.kd_position_per_s", 0.0, 1e4);
+  tr.vertical_gain_scale = c.get_in_range<double>("track.vertical_gain_scale", 0.0, 10.0);
   tr.kp_orientation_per_s2 = c.get_in_range<double>("track.kp_orientation_per_s2", 0.0, 1e5);
   tr.kd_orientation_per_s = c.get_in_range<double>("track.kd_orientation_per_s", 0.0, 1e4);
   tr.jump_kd_orientation_per_s =

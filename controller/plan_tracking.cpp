@@ -92,6 +92,7 @@ void PlanTracker::update(double t_s, const ReferenceSample& plan, const Measured
   // Corrective wrench about the measured COM, distributed over the loaded feet.
   asked_force_ =
       mass_kg_ * (p.kp_position_per_s2 * error_.com_pos + p.kd_position_per_s * error_.com_vel);
+  asked_force_.z() *= p.vertical_gain_scale;
   asked_force_.z() += mass_kg_ * p.ki_height_per_s3 * height_integral_m_s_;
   if (extra_mass_kg_ != 0) asked_force_ *= mass_scale;
   const double kd_tilt = p.kd_tilt_per_s >= 0 ? p.kd_tilt_per_s : p.kd_orientation_per_s;

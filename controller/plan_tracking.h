@@ -26,6 +26,12 @@ struct PlanTrackingParams {
   /// kd e_angvel); the errors are plan minus measured, world axes, about the COM.
   double kp_position_per_s2 = 0;
   double kd_position_per_s = 0;
+  /// The vertical (world z) part of that force is scaled by this (1: the same gains on all
+  /// three axes). The controller's default is 0: the joint springs alone hold the height, as
+  /// in open loop; a vertical PD asks legs at their torque limits (a payload, a take-off) for
+  /// force they cannot give, and the trunk sagged further (docs/results.md, "No vertical
+  /// position force").
+  double vertical_gain_scale = 1.0;
   double kp_orientation_per_s2 = 0;
   double kd_orientation_per_s = 0;
   /// The orientation damping for jump archives, which the controller sets instead (< 0: the

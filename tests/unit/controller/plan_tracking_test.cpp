@@ -133,6 +133,25 @@ TEST(PlanTracker, TiltDampingLeavesTheYawDamping) {
   EXPECT_NEAR(tracker.asked_moment_world().z(), 0.6 * 20 * -0.5, 1e-9);
 }
 
+// track.vertical_gain_scale scales the vertical part of the position PD alone: a robot 0.1 m
+// below and 0.1 m beside its plan, moving down at 0.2 m/s.
+TEST(PlanTracker, VerticalGainScaleLeavesTheHorizontalForce) {
+  const ReferenceSample plan = standing_plan();
+  MeasuredBase off = measured_at(plan, 0.4, -0.2);
+  off.pos_world.x() = 0.1;
+  for (const double scale : {1.0, 0.25, 0.0}) {
+    PlanTrackingParams p = tracking_params(0.0);
+    p.vertical_gain_scale = scale;
+    PlanTracker tracker = make_tracker(p);
+    tracker.reset(0);
+    tracker.update(1e-3, plan, off, kAllContact, kNoSwing);
+    EXPECT_NEAR(tracker.asked_force_world().x(), kModelMassKg * 100 * -0.1, 1e-9) << scale;
+    EXPECT_NEAR(tracker.asked_force_world().z(), scale * kModelMassKg * (100 * 0.1 + 20 * 0.2),
+                1e-9)
+        << scale;
+  }
+}
+
 // track.ki_height_per_s3: a robot held 0.1 m below its plan, and 0.1 m beside it, gets the
 // height integral's force on top of the PD's in z only, growing with the time it stays there,
 // up to the bound; not in flight; reset at a walk start.
