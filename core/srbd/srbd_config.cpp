@@ -30,8 +30,11 @@ void add_srbd_options(po::options_description& o) {
       "a stance foot outside its box exerts no force")(
       "model.legs", po::value<std::string>()->default_value("box"),
       "box: the box only (the paper's model) | urdf: also the URDF legs' reach within their "
-      "joint limits and torque limits J^T f")("policy.hidden", po::value<int>()->default_value(5),
-                                              "hidden neurons")(
+      "joint limits and torque limits J^T f")(
+      "model.leg_torque_fraction", po::value<double>()->default_value(1.0),
+      "share (0, 1] of the URDF joint torque limits the legs may use (model.legs = urdf): "
+      "under 1 the plans leave the robot torque for feedback and unmodelled load")(
+      "policy.hidden", po::value<int>()->default_value(5), "hidden neurons")(
       "policy.residual", po::value<double>()->default_value(0.5),
       "normal force = baseline (1 + residual * output)")(
       "policy.tangential_ratio", po::value<double>()->default_value(0.3),
@@ -110,6 +113,7 @@ SrbdSetup srbd_setup(const Config& c) {
   const auto legs = c.get<std::string>("model.legs");
   if (legs != "box" && legs != "urdf") c.fail("model.legs", "must be 'box' or 'urdf'");
   s.model.legs_from_urdf = legs == "urdf";
+  s.model.leg_torque_fraction = c.get_in_range<double>("model.leg_torque_fraction", 1e-3, 1.0);
   s.num_hidden = c.get_in_range<int>("policy.hidden", 1, kMaxPolicyHidden);
   s.mapping.residual = c.get_in_range<double>("policy.residual", 0.0, 1.0);
   s.mapping.tangential_ratio = c.get_in_range<double>("policy.tangential_ratio", 0.0, 1.0);
@@ -162,7 +166,12 @@ SrbdModel make_model(const SrbdSetup& setup, std::string& robot_name) {
   robot_name = robot.name();
   const SrbdParameters sp = robot.srbd_parameters();
   SrbdModelParameters p = SrbdModelParameters::from_robot(sp, setup.model);
-  if (setup.model.legs_from_urdf) p.legs = LegLimits::from_robot(robot, sp.com_body);
+  if (setup.model.legs_from_urdf) {
+    p.legs = LegLimits::from_robot(robot, sp.com_body);
+    for (LegGeometry& leg : p.legs.legs) {
+      for (double& tau_max : leg.torque_max) tau_max *= setup.model.leg_torque_fraction;
+    }
+  }
   return SrbdModel(p, setup.gait);
 }
 }  // namespace

@@ -47,6 +47,9 @@ struct SrbdOptions {
   double start_height_offset_m = 0.0;  // start the COM this much above the nominal height
   /// model.legs = urdf: SrbdWorld fills SrbdModelParameters::legs from the robot's URDF.
   bool legs_from_urdf = false;
+  /// model.leg_torque_fraction: the share of the URDF effort limits the SRBD's legs may use
+  /// (legs_from_urdf only). Under 1 the plans leave the robot's joints torque headroom.
+  double leg_torque_fraction = 1.0;
 };
 
 struct SrbdModelParameters {

@@ -175,5 +175,41 @@ TEST(LegModel, SrbdExertsOnlyWhatTheLegCan) {
   EXPECT_NEAR(f.normalized().dot(m.project_force(side).normalized()), 1.0, 1e-12);
 }
 
+TEST(LegModel, TorqueFractionScalesTheForcesTheLegsMayExert) {
+  SrbdSetup setup;
+  setup.robot_file = testing::source_path("config/robots/anymal.ini").string();
+  setup.gait = Gait::trot();
+  setup.model.legs_from_urdf = true;
+  setup.model.box_half_extent = Eigen::Vector3d(1, 1, 1);
+  const SrbdWorld full(setup);
+  setup.model.leg_torque_fraction = 0.5;
+  const SrbdWorld half(setup);
+  for (int i = 0; i < 4; ++i) {
+    for (int k = 0; k < 3; ++k) {
+      EXPECT_DOUBLE_EQ(half.model().parameters().legs.legs[i].torque_max[k],
+                       0.5 * full.model().parameters().legs.legs[i].torque_max[k]);
+    }
+  }
+  // A force cut to the full limits is cut to half of it: same direction, half the torques.
+  const SrbdState s = full.model().initial_state();
+  const Eigen::Vector3d side(0, 240, 250);
+  const Eigen::Vector3d f_full = full.model().exert(s, 0, side);
+  ASSERT_LT(f_full.norm(), full.model().project_force(side).norm());
+  EXPECT_NEAR((half.model().exert(s, 0, side) - 0.5 * f_full).norm(), 0, 1e-9);
+  // The fraction is read from the config and kept in the archive's text.
+  Config cfg("t", "t");
+  add_srbd_options(cfg.options());
+  const std::string robot_file = setup.robot_file;
+  const char* argv[] = {"t",
+                        "--robot.description",
+                        robot_file.c_str(),
+                        "--model.legs",
+                        "urdf",
+                        "--model.leg_torque_fraction",
+                        "0.8"};
+  ASSERT_TRUE(cfg.parse(7, argv));
+  EXPECT_DOUBLE_EQ(srbd_setup_from_text(cfg.effective_text()).model.leg_torque_fraction, 0.8);
+}
+
 }  // namespace
 }  // namespace evoloco
