@@ -70,7 +70,9 @@ class ControllerLoop {
   std::optional<int> serve(Subprocess& sim, std::chrono::milliseconds timeout) {
     const auto end = std::chrono::steady_clock::now() + timeout;
     while (sim.running() && std::chrono::steady_clock::now() < end) bus_.handle_timeout_ms(20);
-    while (bus_.handle_timeout_ms(0) > 0) {
+    // The last state is published just before the process exits, and on a busy machine its
+    // datagram can reach the socket after the exit is seen: drain until 100 ms of quiet.
+    while (bus_.handle_timeout_ms(100) > 0) {
     }
     return sim.wait_for(100ms);
   }
