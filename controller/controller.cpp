@@ -77,6 +77,7 @@ Controller::Controller(const RobotModel& robot, const ControllerParams& params)
             }()),
       impedance_(robot, ImpedanceGains{params.kp, params.kd, params.gravity_compensation,
                                        params.torque_limit_scale}),
+      kd_(params.kd),
       srbd_(robot.srbd_parameters()),
       tracker_(params.tracking, srbd_.mass, srbd_.inertia_com, srbd_.com_body, legs_),
       flight_(params.flight) {
@@ -144,6 +145,7 @@ void Controller::set_archive(const archive_t& archive) {
   // Measured per gait (docs/results.md, "Closed loop that tracks the plan", "Flight
   // compensation", "Height integral"): the jump's swing frame, damping and height integral.
   tracker_.set_params(params_.tracking.for_gait(archive.gait));
+  kd_ = archive.gait == "jump" && params_.jump_kd.size() == n_ ? params_.jump_kd : params_.kd;
   // A flight: a step of the cycle where every foot swings (the jump); only then is there a
   // flight to compensate, and the plan is copied and leaned per tick.
   flight_gait_ = false;
@@ -392,7 +394,7 @@ void Controller::fill_impedance(const Eigen::VectorXd& q_d, const Eigen::VectorX
     command_.q_des[j] = q_d[j];
     command_.qd_des[j] = qd_d[j];
     command_.kp[j] = params_.kp[j];
-    command_.kd[j] = params_.kd[j];
+    command_.kd[j] = kd_[j];
   }
 }
 

@@ -33,6 +33,9 @@ struct ControllerParams {
   std::string robot_file;  // robot description INI (the robot being controlled)
   double dt_s = 0.001;     // control period
   Eigen::VectorXd kp, kd;  // impedance gains per joint
+  // kd for jump archives (empty: kd). The hops load the joint springs through every stance,
+  // and an unknown payload rings them at kd (docs/results.md, "Joint damping for the jump").
+  Eigen::VectorXd jump_kd;
   bool gravity_compensation = false;
   bool feedforward_acceleration = true;  // M(q) qdd_d in tau_ff
   // While walking, -J^T f of the SRBD's contact forces in tau_ff: the legs push the ground as
@@ -165,6 +168,7 @@ class Controller {
   const int legs_;
   Wbik wbik_;
   Impedance impedance_;
+  Eigen::VectorXd kd_;  // N m s/rad, the walking kd of the loaded archive's gait
   SrbdParameters srbd_;
   std::unique_ptr<archive_t> archive_;
   std::unique_ptr<SrbdWorld> world_;

@@ -17,6 +17,8 @@ void add_controller_options(po::options_description& o) {
       "impedance.kp", po::value<std::string>()->default_value("600 300 300"),
       "N m/rad: one value, one per joint of a leg (HAA HFE KFE), or one per joint")(
       "impedance.kd", po::value<std::string>()->default_value("12 8 8"), "N m s/rad, as kp")(
+      "impedance.jump_kd", po::value<std::string>()->default_value("16 12 12"),
+      "N m s/rad, as kp: impedance.kd for jump archives (same: impedance.kd)")(
       "impedance.gravity_compensation", po::value<bool>()->default_value(false),
       "add the legs' gravity torques to tau_ff")("impedance.feedforward_acceleration",
                                                  po::value<bool>()->default_value(true),
@@ -246,6 +248,8 @@ ControllerParams controller_params(const Config& c, const RobotModel& robot,
   p.stop_at_episode_end = c.get<bool>("control.stop_at_episode_end");
   p.kp = per_joint(c, "impedance.kp", robot);
   p.kd = per_joint(c, "impedance.kd", robot);
+  if (c.get<std::string>("impedance.jump_kd") != "same")
+    p.jump_kd = per_joint(c, "impedance.jump_kd", robot);
   p.gravity_compensation = c.get<bool>("impedance.gravity_compensation");
   p.feedforward_acceleration = c.get<bool>("impedance.feedforward_acceleration");
   const std::string ff = c.get<std::string>("impedance.contact_feedforward");

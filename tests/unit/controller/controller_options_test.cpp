@@ -57,6 +57,14 @@ TEST(ControllerOptions, GainsExpandFromOneValueOrOneLegToEveryJoint) {
   for (int j = 0; j < 12; ++j) EXPECT_EQ(all.kp[j], j + 1.0);
 }
 
+TEST(ControllerOptions, JumpDampingDefaultsAndCanFollowKd) {
+  const ControllerParams d = params({});
+  ASSERT_EQ(d.jump_kd.size(), 12);
+  for (int j = 0; j < 12; ++j) EXPECT_EQ(d.jump_kd[j], j % 3 == 0 ? 16.0 : 12.0) << j;
+  EXPECT_EQ(params({"--impedance.jump_kd=same"}).jump_kd.size(), 0);
+  EXPECT_NE(error_of({"--impedance.jump_kd=1 2"}).find("impedance.jump_kd"), std::string::npos);
+}
+
 TEST(ControllerOptions, RateAndChoicesAreRead) {
   const ControllerParams p = params({"--control.rate=500", "--impedance.contact_feedforward=full"});
   EXPECT_DOUBLE_EQ(p.dt_s, 0.002);

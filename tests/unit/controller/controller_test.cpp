@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <fstream>
+
 #include "core/archive/archive_file.h"
 #include "simulator/simulator.h"
 #include "tests/support/archive_fixture.h"
@@ -31,6 +33,15 @@ archive_t random_archive() {
   return testing::random_trot_archive();
 }
 
+archive_t random_jump_archive() {
+  archive_t a = testing::random_trot_archive();
+  std::ifstream in(testing::source_path("config/evolver/jump.ini"));
+  a.config_text = std::string{std::istreambuf_iterator<char>(in), {}};
+  a.gait = "jump";
+  set_archive_id(a);
+  return a;
+}
+
 struct Rig {
   Rig() : Rig(params()) {}
   explicit Rig(const ControllerParams& p) : sim(robot(), SimulatorParams{}), ctrl(robot(), p) {
@@ -38,7 +49,8 @@ struct Rig {
   }
   void run(double seconds) {
     for (int k = 0; k < static_cast<int>(seconds * 1000); ++k) {
-      sim.set_command(ctrl.tick(sim.state()));
+      last_command = ctrl.tick(sim.state());
+      sim.set_command(last_command);
       sim.step();
     }
   }
@@ -52,6 +64,7 @@ struct Rig {
   Simulator sim;
   Controller ctrl;
   bool last_request_ok = false;
+  joint_command_t last_command{};
 };
 
 TEST(Controller, IdleSendsDampingUntilAskedToStand) {
@@ -175,6 +188,25 @@ TEST(Controller, TrackingSchemeMeasuresAgainstItsOwnPlanAndReportsTheError) {
   // Open loop has no tracker.
   Rig open;
   EXPECT_EQ(open.ctrl.tracker(), nullptr);
+}
+
+TEST(Controller, JumpArchivesCommandTheJumpDamping) {
+  ControllerParams p = params();
+  p.jump_kd = Eigen::VectorXd::Constant(12, 9);
+  for (const bool jump : {false, true}) {
+    Rig rig(p);
+    rig.ctrl.set_archive(jump ? random_jump_archive() : random_archive());
+    rig.request(policy_select_t::COMMAND_STAND);
+    rig.run(0.1);
+    ASSERT_EQ(rig.last_command.mode, +joint_command_t::MODE_IMPEDANCE) << "jump " << jump;
+    for (int j = 0; j < 12; ++j) EXPECT_EQ(rig.last_command.kd[j], jump ? 9.0 : 4.0) << j;
+  }
+  // Without a jump kd, a jump archive keeps kd.
+  Rig rig(params());
+  rig.ctrl.set_archive(random_jump_archive());
+  rig.request(policy_select_t::COMMAND_STAND);
+  rig.run(0.1);
+  EXPECT_EQ(rig.last_command.kd[0], 4.0);
 }
 
 TEST(Controller, StaleStateDampsAndLatchesAFault) {
