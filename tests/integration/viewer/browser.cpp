@@ -18,10 +18,16 @@ namespace {
 
 using namespace std::chrono_literals;
 
-std::vector<std::string> chromium_argv(const std::filesystem::path& profile) {
+// Chromium's own temporary directory (org.chromium.Chromium.*, which holds its singleton
+// socket) outlives a browser stopped by a signal: give it one that the test removes. Its path
+// stays short (a UNIX socket path has at most 107 characters), so not inside the scratch.
+std::vector<std::string> chromium_argv(const std::filesystem::path& profile,
+                                       const ScratchDir& tmp) {
   // The flags of /work/.library/env/machines/cpp.md: root needs --no-sandbox; no background
   // networking (the machine has no network); software WebGL through SwiftShader.
-  std::vector<std::string> argv{chromium()->string(),
+  std::vector<std::string> argv{"/usr/bin/env",
+                                "TMPDIR=" + tmp.path().string(),
+                                chromium()->string(),
                                 "--headless",
                                 "--no-sandbox",
                                 "--disable-gpu",
@@ -42,7 +48,8 @@ BrowserRun run_chromium(std::vector<std::string> extra, const std::string& url,
   const auto n = std::to_string(++runs);
   const auto profile = scratch / ("chromium-profile-" + n);
   std::filesystem::create_directories(profile);
-  auto argv = chromium_argv(profile);
+  const ScratchDir tmp("cr");
+  auto argv = chromium_argv(profile, tmp);
   argv.insert(argv.end(), extra.begin(), extra.end());
   argv.push_back(url);
   const auto out_file = scratch / ("chromium-" + n + ".txt");
@@ -87,7 +94,8 @@ std::string screenshot_when(const std::string& url, const std::string& ready_js,
                             const std::filesystem::path& scratch, int width, int height) {
   const auto profile = scratch / "chromium-profile-cdp";
   std::filesystem::create_directories(profile);
-  auto argv = chromium_argv(profile);
+  const ScratchDir tmp("cr");  // outlives the browser below
+  auto argv = chromium_argv(profile, tmp);
   argv.push_back("--remote-debugging-port=0");
   argv.push_back("--window-size=" + std::to_string(width) + "," + std::to_string(height));
   argv.push_back("--hide-scrollbars");
