@@ -81,6 +81,10 @@ Controller::Controller(const RobotModel& robot, const ControllerParams& params)
       srbd_(robot.srbd_parameters()),
       tracker_(params.tracking, srbd_.mass, srbd_.inertia_com, srbd_.com_body, legs_),
       flight_(params.flight) {
+  if (params.jump_kd.size() != 0 && params.jump_kd.size() != n_) {
+    throw std::invalid_argument("impedance jump_kd has " + std::to_string(params.jump_kd.size()) +
+                                " values, the robot " + std::to_string(n_) + " joints");
+  }
   command_.num_joints = n_;
   for (auto* v : {&command_.tau_ff, &command_.q_des, &command_.qd_des, &command_.kp, &command_.kd})
     v->assign(n_, 0.0);
@@ -145,7 +149,7 @@ void Controller::set_archive(const archive_t& archive) {
   // Measured per gait (docs/results.md, "Closed loop that tracks the plan", "Flight
   // compensation", "Height integral"): the jump's swing frame, damping and height integral.
   tracker_.set_params(params_.tracking.for_gait(archive.gait));
-  kd_ = archive.gait == "jump" && params_.jump_kd.size() == n_ ? params_.jump_kd : params_.kd;
+  kd_ = params_.kd_for_gait(archive.gait);
   // A flight: a step of the cycle where every foot swings (the jump); only then is there a
   // flight to compensate, and the plan is copied and leaned per tick.
   flight_gait_ = false;

@@ -36,6 +36,10 @@ struct ControllerParams {
   // kd for jump archives (empty: kd). The hops load the joint springs through every stance,
   // and an unknown payload rings them at kd (docs/results.md, "Joint damping for the jump").
   Eigen::VectorXd jump_kd;
+  /// The walking kd for an archive of this gait (as PlanTrackingParams::for_gait).
+  const Eigen::VectorXd& kd_for_gait(const std::string& gait) const {
+    return gait == "jump" && jump_kd.size() > 0 ? jump_kd : kd;
+  }
   bool gravity_compensation = false;
   bool feedforward_acceleration = true;  // M(q) qdd_d in tau_ff
   // While walking, -J^T f of the SRBD's contact forces in tau_ff: the legs push the ground as

@@ -1,6 +1,5 @@
 #include "tests/support/archive_fixture.h"
 
-#include <fstream>
 #include <random>
 
 #include "core/archive/archive_file.h"
@@ -8,12 +7,13 @@
 
 namespace evoloco::testing {
 
-archive_t random_trot_archive(uint64_t seed, float weight_range) {
-  std::ifstream in(source_path("config/evolver/trot.ini"));
+namespace {
+
+archive_t random_archive(const std::string& gait, uint64_t seed, float weight_range) {
   archive_t a{};
-  a.config_text = std::string{std::istreambuf_iterator<char>(in), {}};
+  a.config_text = read_text(source_path("config/evolver/" + gait + ".ini"));
   a.robot = "anymal";
-  a.gait = "trot";
+  a.gait = gait;
   a.num_inputs = 26;
   a.num_hidden = 5;
   a.num_outputs = 12;
@@ -32,6 +32,16 @@ archive_t random_trot_archive(uint64_t seed, float weight_range) {
   }
   set_archive_id(a);
   return a;
+}
+
+}  // namespace
+
+archive_t random_trot_archive(uint64_t seed, float weight_range) {
+  return random_archive("trot", seed, weight_range);
+}
+
+archive_t random_jump_archive(uint64_t seed, float weight_range) {
+  return random_archive("jump", seed, weight_range);
 }
 
 }  // namespace evoloco::testing

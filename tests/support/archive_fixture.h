@@ -1,5 +1,5 @@
 #pragma once
-// A small archive for tests: the trot configuration of config/evolver/trot.ini and small random
+// A small archive for tests: the configuration of config/evolver/<gait>.ini and small random
 // policies in every other cell (seeded). Enough to exercise the controller's modes; not a
 // walking archive.
 #include <evoloco/archive_t.hpp>
@@ -9,5 +9,7 @@
 namespace evoloco::testing {
 
 archive_t random_trot_archive(uint64_t seed = 9, float weight_range = 0.05f);
+/// The same for config/evolver/jump.ini (the same policy shape as the trot's).
+archive_t random_jump_archive(uint64_t seed = 9, float weight_range = 0.05f);
 
 }  // namespace evoloco::testing

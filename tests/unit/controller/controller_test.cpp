@@ -3,8 +3,6 @@
 
 #include <gtest/gtest.h>
 
-#include <fstream>
-
 #include "core/archive/archive_file.h"
 #include "simulator/simulator.h"
 #include "tests/support/archive_fixture.h"
@@ -31,15 +29,6 @@ ControllerParams params() {
 
 archive_t random_archive() {
   return testing::random_trot_archive();
-}
-
-archive_t random_jump_archive() {
-  archive_t a = testing::random_trot_archive();
-  std::ifstream in(testing::source_path("config/evolver/jump.ini"));
-  a.config_text = std::string{std::istreambuf_iterator<char>(in), {}};
-  a.gait = "jump";
-  set_archive_id(a);
-  return a;
 }
 
 struct Rig {
@@ -195,7 +184,7 @@ TEST(Controller, JumpArchivesCommandTheJumpDamping) {
   p.jump_kd = Eigen::VectorXd::Constant(12, 9);
   for (const bool jump : {false, true}) {
     Rig rig(p);
-    rig.ctrl.set_archive(jump ? random_jump_archive() : random_archive());
+    rig.ctrl.set_archive(jump ? testing::random_jump_archive() : random_archive());
     rig.request(policy_select_t::COMMAND_STAND);
     rig.run(0.1);
     ASSERT_EQ(rig.last_command.mode, +joint_command_t::MODE_IMPEDANCE) << "jump " << jump;
@@ -203,10 +192,13 @@ TEST(Controller, JumpArchivesCommandTheJumpDamping) {
   }
   // Without a jump kd, a jump archive keeps kd.
   Rig rig(params());
-  rig.ctrl.set_archive(random_jump_archive());
+  rig.ctrl.set_archive(testing::random_jump_archive());
   rig.request(policy_select_t::COMMAND_STAND);
   rig.run(0.1);
   EXPECT_EQ(rig.last_command.kd[0], 4.0);
+  // One of the wrong length is refused, not ignored.
+  p.jump_kd = Eigen::VectorXd::Constant(3, 9);
+  EXPECT_THROW(Controller(robot(), p), std::invalid_argument);
 }
 
 TEST(Controller, StaleStateDampsAndLatchesAFault) {
